@@ -159,4 +159,6 @@ def simulate(
         },
         "events": [{"kind": e.kind, "start_s": e.start_s, "end_s": e.end_s, **e.detail} for e in trajectory.events],
     }
+    if trajectory.parameters:
+        truth["motion"] = trajectory.parameters
     return Simulation(log, truth, imu, mag, field_nwu)

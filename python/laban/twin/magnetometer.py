@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from .. import _core, hmc5883l
 from ..earth import MICROTESLA_PER_GAUSS
 from ..geometry import IDENTITY_AXES, AxisMap
-from .motion import FloatArray, Trajectory
+from .motion import FloatArray, Motion
 
 
 @dataclass(frozen=True)
@@ -86,7 +86,7 @@ CONVERSION_TIME_S = 0.006
 
 
 def simulate_magnetometer(
-    trajectory: Trajectory,
+    trajectory: Motion,
     field_nwu: FloatArray,
     log_times: FloatArray,
     errors: MagnetometerErrors,

@@ -10,12 +10,16 @@ one body axis n by an angle θ with a smooth profile s(τ) = 6τ⁵ - 15τ⁴ + 
 so orientation and rate are known in closed form at any instant (the twin's
 magnetometer samples on its own clock). Quaternions are body → North-West-Up;
 rotations use scipy (independent of the C core that is being tested).
+
+Scenarios of strong translation with rotation are rigid bodies given by their
+geometry instead (rigid_body.py); both are a `Motion`, what the simulated chips sample.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -59,6 +63,29 @@ class MotionSamples:
     disturbance: FloatArray  #: (M, 3) µT added to the Earth field, Earth frame (NWU)
 
 
+class Motion(Protocol):
+    """What the simulated board needs of a scenario."""
+
+    @property
+    def duration(self) -> float:
+        """s, how long the scenario was built for."""
+        ...
+
+    @property
+    def events(self) -> list[Event]:
+        """Named intervals (turns, bursts, disturbances) for scoring them separately."""
+        ...
+
+    @property
+    def parameters(self) -> dict[str, object]:
+        """The scenario's drawn figures, for the truth sidecar (empty: nothing to add)."""
+        ...
+
+    def sample(self, t: FloatArray) -> MotionSamples:
+        """The motion at instants t (s)."""
+        ...
+
+
 class Trajectory:
     """Keyframed orientation plus linear acceleration and field disturbance."""
 
@@ -72,6 +99,7 @@ class Trajectory:
         self.linear_acceleration: VectorFunction = _zero
         self.disturbance: VectorFunction = _zero
         self.events: list[Event] = []
+        self.parameters: dict[str, object] = {}
 
     @property
     def current(self) -> Rotation:
