@@ -75,11 +75,21 @@ def simulate(
       static                several orientations, each held 8 s
       rotations             slow and fast turns about each axis
       calibration           6 s still, then the all-orientations tumble
+      six-position          each face up in turn (the accelerometer's method)
       tour                  headings 0..360 at several tilts (a compass check)
       random                smooth random motion
       vibration             slow turns on a vibrating mount
       accel-bursts          1 s pushes of 3-8 m/s² that must not tilt the estimate
       magnetic-disturbance  a compass tour with a ferrous object passing by
+      shaking               bursts of vigorous shaking by hand (1-4 Hz, to 4 rad/s)
+      walking               held in front while walking laps of a room
+      running               held in front while running laps of a hall
+      swing                 in the hand of an arm swinging while walking
+      vehicle               mounted in a car: long turns, accelerating, braking
+
+    The last five are rigid bodies whose acceleration is the exact second
+    derivative of their position (docs/twin.md); any duration repeats their laps
+    or bursts.
 
     The Earth field comes from the World Magnetic Model at the place and date,
     gravity from the place. Beside OUTPUT, OUTPUT.truth.json holds every true error

@@ -11,6 +11,11 @@
 | vibration | slow turns on a vibrating mount (15-60 Hz, several m/s²) |
 | accel-bursts | slow turns with 1 s pushes of 3-8 m/s² that must not tilt the estimate |
 | magnetic-disturbance | a compass tour while a ferrous object passes close by every ~15 s |
+| shaking | a hand shaking the board at 1-4 Hz in bursts of 4-8 s, rests between (shaking.py) |
+| walking | held in front while walking laps through a room (gait.py) |
+| running | held in front while running laps through a hall (gait.py) |
+| swing | in the hand of an arm swinging about the shoulder while walking (gait.py) |
+| vehicle | mounted in a car driving laps of a circuit: long turns, accelerating, braking (vehicle.py) |
 """
 
 from __future__ import annotations
@@ -20,7 +25,8 @@ from collections.abc import Callable
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from .motion import Event, FloatArray, Trajectory
+from . import gait, shaking, vehicle
+from .motion import Event, FloatArray, Motion, Trajectory
 
 X_AXIS = np.array([1.0, 0.0, 0.0])
 Y_AXIS = np.array([0.0, 1.0, 0.0])
@@ -209,7 +215,7 @@ def magnetic_disturbance(duration: float, rng: np.random.Generator) -> Trajector
 
 
 #: Every scenario by its command-line name.
-SCENARIOS: dict[str, Callable[[float, np.random.Generator], Trajectory]] = {
+SCENARIOS: dict[str, Callable[[float, np.random.Generator], Motion]] = {
     "static": static,
     "rotations": rotations,
     "calibration": calibration,
@@ -219,11 +225,16 @@ SCENARIOS: dict[str, Callable[[float, np.random.Generator], Trajectory]] = {
     "vibration": vibration,
     "accel-bursts": accel_bursts,
     "magnetic-disturbance": magnetic_disturbance,
+    "shaking": shaking.shaking,
+    "walking": gait.walking,
+    "running": gait.running,
+    "swing": gait.swing,
+    "vehicle": vehicle.vehicle,
 }
 
 
-def build(name: str, duration: float, rng: np.random.Generator) -> Trajectory:
-    """The trajectory of a scenario; raises ValueError naming the choices."""
+def build(name: str, duration: float, rng: np.random.Generator) -> Motion:
+    """The motion of a scenario; raises ValueError naming the choices."""
     try:
         scenario = SCENARIOS[name]
     except KeyError:
