@@ -6,6 +6,7 @@
 #   make test    every test: C unit tests (ctest, sanitizers), cross-target builds,
 #                lint and types, Python tests
 #   make bench   benchmarks, written to docs/benchmarks.md
+#   make sim     the simavr runner and the AVR bench programs (docs/avr.md)
 
 SHELL := /bin/bash
 PYTHON ?= python3
@@ -14,15 +15,17 @@ BIN := $(VENV)/bin
 STAMPS := build/stamps
 
 APT_PACKAGES := build-essential cmake ninja-build python3 python3-venv python3-dev \
-	gcc-avr avr-libc binutils-avr gcc-arm-none-eabi libnewlib-arm-none-eabi
-# Commands that show the apt packages are present (one per package group).
-APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size
+	gcc-avr avr-libc binutils-avr gcc-arm-none-eabi libnewlib-arm-none-eabi \
+	simavr libsimavr-dev libelf-dev pkg-config
+# Commands that show the apt packages are present (one per package group); libsimavr-dev
+# (no command) is checked through pkg-config below.
+APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size simavr pkg-config
 
 CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)
 PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
 	CMakeLists.txt pyproject.toml
 
-.PHONY: demo test bench setup test-c test-targets test-lint test-python clean
+.PHONY: demo test bench setup sim test-c test-targets test-lint test-python clean
 
 demo: $(STAMPS)/package
 	$(BIN)/laban demo
@@ -35,9 +38,11 @@ bench: $(STAMPS)/package $(STAMPS)/bench-deps
 setup: $(STAMPS)/package
 
 # --- system packages -----------------------------------------------------------
-$(STAMPS)/apt:
+# Re-checked when this Makefile changes (a package added here reaches machines set up before).
+$(STAMPS)/apt: Makefile
 	@missing=""; for c in $(APT_COMMANDS); do command -v $$c >/dev/null || missing="$$missing $$c"; done; \
 	$(PYTHON) -c 'import venv, ensurepip' 2>/dev/null || missing="$$missing python3-venv"; \
+	pkg-config --exists simavr 2>/dev/null || missing="$$missing libsimavr-dev"; \
 	if [ -n "$$missing" ]; then \
 	  echo "Installing system packages (missing:$$missing)"; \
 	  sudo=""; [ "$$(id -u)" -eq 0 ] || sudo="sudo"; \
@@ -66,6 +71,60 @@ $(STAMPS)/bench-deps: $(STAMPS)/venv Makefile
 	$(BIN)/python -m pip install --quiet $(BENCH_PACKAGES)
 	@touch $@
 
+# --- simavr: the runner and the AVR bench programs (sim/, docs/avr.md) ----------------
+SIM_BUILD := build/sim
+AVR_BUILD := $(SIM_BUILD)/avr
+AVR_CC := avr-gcc -mmcu=atmega328p
+# The core's flags on every target, read from tools/check_targets.sh so that the two
+# cannot differ.
+CORE_FLAGS := $(shell sed -n '/^flags=(/,/)/p' tools/check_targets.sh | sed 's/^flags=(//; s/)$$//')
+# Every source of a bench build sees the bench's LABAN_STAGE (one OUT to GPIOR0).
+AVR_BENCH_FLAGS := $(CORE_FLAGS) -Isim -Isrc/core -include sim/avr/LabanBenchConfig.h
+AVR_LINK := $(AVR_CC) -Wl,--gc-sections
+AVR_HEADERS := $(wildcard src/core/*.h sim/*.h sim/avr/*.h)
+AVR_CORE_OBJECTS := $(patsubst src/core/%.c,$(AVR_BUILD)/core/%.o,$(wildcard src/core/*.c))
+# One bench program per estimator, the baseline (none), and the runner's own probes.
+SIM_PROGRAMS := $(SIM_BUILD)/laban-sim $(foreach v,laban seed none probe,$(AVR_BUILD)/bench-$(v).elf) \
+	$(AVR_BUILD)/silent.elf
+
+sim: $(SIM_PROGRAMS)
+
+# Objects made by the pattern rules below are kept (make would delete them as intermediates).
+.SECONDARY: $(AVR_CORE_OBJECTS) $(foreach v,laban seed none,$(AVR_BUILD)/estimator-$(v).o)
+
+$(SIM_BUILD)/laban-sim: sim/LabanSimRunner.c sim/LabanBenchMailbox.h $(STAMPS)/apt
+	@mkdir -p $(@D)
+	gcc -std=c99 -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -O2 -Isim \
+	  $$(pkg-config --cflags simavr | sed 's/-I/-isystem /g') $< -o $@ $$(pkg-config --libs simavr)
+
+$(AVR_BUILD)/core/%.o: src/core/%.c $(AVR_HEADERS) tools/check_targets.sh $(STAMPS)/apt
+	@test -n "$(CORE_FLAGS)" || { echo "error: no flags=(...) in tools/check_targets.sh: the AVR flags come from there" >&2; exit 1; }
+	@mkdir -p $(@D)
+	$(AVR_CC) $(AVR_BENCH_FLAGS) -c $< -o $@
+
+$(AVR_BUILD)/%.o: sim/avr/%.c $(AVR_HEADERS) tools/check_targets.sh $(STAMPS)/apt
+	@mkdir -p $(@D)
+	$(AVR_CC) $(AVR_BENCH_FLAGS) -c $< -o $@
+
+$(AVR_BUILD)/estimator-%.o: sim/avr/LabanBenchEstimator.c $(AVR_HEADERS) tools/check_targets.sh $(STAMPS)/apt
+	@mkdir -p $(@D)
+	$(AVR_CC) $(AVR_BENCH_FLAGS) -DLABAN_BENCH_$$(echo $* | tr a-z A-Z) -c $< -o $@
+
+$(AVR_BUILD)/probes/%.o: sim/avr/probes/%.c $(AVR_HEADERS) tools/check_targets.sh $(STAMPS)/apt
+	@mkdir -p $(@D)
+	$(AVR_CC) $(AVR_BENCH_FLAGS) -c $< -o $@
+
+# Linked with avr-libc's float library (-lm), as the Arduino IDE links sketches; the
+# map file gives the flash per object.
+$(AVR_BUILD)/bench-%.elf: $(AVR_BUILD)/LabanBench.o $(AVR_BUILD)/estimator-%.o $(AVR_CORE_OBJECTS)
+	$(AVR_LINK) -Wl,-Map=$(@:.elf=.map) -o $@ $^ -lm
+
+$(AVR_BUILD)/bench-probe.elf: $(AVR_BUILD)/LabanBench.o $(AVR_BUILD)/probes/LabanBenchProbe.o
+	$(AVR_LINK) -Wl,-Map=$(@:.elf=.map) -o $@ $^ -lm
+
+$(AVR_BUILD)/silent.elf: $(AVR_BUILD)/probes/LabanSilent.o
+	$(AVR_LINK) -o $@ $^
+
 # --- tests -------------------------------------------------------------------------
 test-c: $(STAMPS)/apt
 	cmake -S . -B build/c -G Ninja -DCMAKE_BUILD_TYPE=Debug -DLABAN_SANITIZE=ON >/dev/null
@@ -80,7 +139,7 @@ test-lint: $(STAMPS)/package
 	$(BIN)/ruff format --check python tests/python benchmarks
 	$(BIN)/mypy --config-file pyproject.toml -p laban
 
-test-python: $(STAMPS)/package
+test-python: $(STAMPS)/package sim
 	$(BIN)/python -m pytest
 
 clean:

@@ -1,0 +1,45 @@
+/**
+ * @file LabanConfig.h
+ * @brief Build-time switches of the core, with defaults that change nothing.
+ *
+ * A build that wants one of these defines it before this header is read (on the
+ * command line, or in a header it forces in with -include); every other build gets
+ * the defaults below.
+ *
+ * Stage markers. LABAN_STAGE(n) says "the work from here on belongs to stage n" and
+ * compiles to nothing by default. The simavr bench (sim/avr/LabanBenchConfig.h, see
+ * docs/avr.md) defines it as one write of n to the AVR's GPIOR0, which the runner
+ * watches to count cycles per stage: the time from one marker to the next goes to the
+ * first one's stage. The bench opens stage LABAN_STAGE_UPDATE before it calls an
+ * estimator's update and writes 0 after it returns, so what no marker inside the
+ * update claims stays in LABAN_STAGE_UPDATE. Inside an update, write the markers in
+ * the update function itself, one at the start of each stage, in the order they run
+ * (a helper that several stages call would give its time to whichever stage called it
+ * last); a marker inside a loop costs one cycle per pass.
+ */
+#ifndef LABAN_CONFIG_H
+#define LABAN_CONFIG_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifndef LABAN_STAGE
+/** Marks the start of stage n (one of the LABAN_STAGE_* numbers); nothing by default. */
+#define LABAN_STAGE(n) ((void)0)
+#endif
+
+/** Stage numbers (1..15). The bench reports the update as the sum of all of them. */
+#define LABAN_STAGE_UPDATE 1        /**< the update, outside any stage below */
+#define LABAN_STAGE_STRAPDOWN 2     /**< integrating the gyroscope */
+#define LABAN_STAGE_ACCELEROMETER 3 /**< the accelerometer (inclination) correction */
+#define LABAN_STAGE_MAGNETOMETER 4  /**< the magnetometer (heading) correction */
+#define LABAN_STAGE_REST 5          /**< rest detection */
+#define LABAN_STAGE_BIAS 6          /**< learning the gyro bias */
+#define LABAN_STAGE_OUTPUT 7        /**< composing the output orientation */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
