@@ -32,7 +32,7 @@ demo: $(STAMPS)/package
 
 test: test-c test-targets test-lint test-python
 
-bench: $(STAMPS)/package $(STAMPS)/bench-deps
+bench: $(STAMPS)/package $(STAMPS)/bench-deps sim
 	$(BIN)/python benchmarks/run.py --output docs/benchmarks.md
 
 setup: $(STAMPS)/package
@@ -115,7 +115,7 @@ $(AVR_BUILD)/probes/%.o: sim/avr/probes/%.c $(AVR_HEADERS) tools/check_targets.s
 	$(AVR_CC) $(AVR_BENCH_FLAGS) -c $< -o $@
 
 # Linked with avr-libc's float library (-lm), as the Arduino IDE links sketches; the
-# map file gives the flash per object.
+# map file is where avr_bench.py reads the flash per object.
 $(AVR_BUILD)/bench-%.elf: $(AVR_BUILD)/LabanBench.o $(AVR_BUILD)/estimator-%.o $(AVR_CORE_OBJECTS)
 	$(AVR_LINK) -Wl,-Map=$(@:.elf=.map) -o $@ $^ -lm
 
@@ -135,9 +135,10 @@ test-targets: $(STAMPS)/apt
 	tools/check_targets.sh
 
 test-lint: $(STAMPS)/package
-	$(BIN)/ruff check python tests/python benchmarks
-	$(BIN)/ruff format --check python tests/python benchmarks
+	$(BIN)/ruff check python tests/python benchmarks sim
+	$(BIN)/ruff format --check python tests/python benchmarks sim
 	$(BIN)/mypy --config-file pyproject.toml -p laban
+	$(BIN)/mypy --config-file pyproject.toml sim/avr_bench.py
 
 test-python: $(STAMPS)/package sim
 	$(BIN)/python -m pytest
