@@ -1,7 +1,9 @@
 """Laban's benchmarks, written as a Markdown report with plots: the orientation
 estimators against the public reference filters on the BROAD trials and the digital
-twin's scenarios (accuracy and µs/sample), and the C core's other batch paths
-against reference tools, all in the same process, on the same data.
+twin's scenarios (accuracy and µs/sample), the estimators on the ATmega328P in
+simavr (cycles, flash, RAM and stack against their budget: sim/avr_bench.py), and
+the C core's other batch paths against reference tools, all in the same process, on
+the same data.
 
     python benchmarks/run.py --output docs/benchmarks.md
 
@@ -218,6 +220,22 @@ def estimator_sections(broad_dir: Path, figures: Path, seeds: tuple[int, ...], d
     return lines
 
 
+def avr_section(jobs: int) -> list[str]:
+    """The estimators on the ATmega328P in simavr (sim/avr_bench.py; `make bench` builds it first)."""
+    sys.path.insert(0, str(ROOT / "sim"))
+    import avr_bench
+
+    reports = {}
+    for estimator in avr_bench.ESTIMATORS:
+        for rate in avr_bench.BENCH_RATES_HZ:
+            started = time.perf_counter()
+            report = avr_bench.bench_twin(estimator, rate, jobs=jobs)
+            reports[(estimator, rate)] = report
+            print(f"ATmega328P, {estimator} at {rate:g} Hz ({time.perf_counter() - started:.0f} s of simulation):")
+            print(report.text())
+    return avr_bench.markdown(reports)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--output", type=Path, default=ROOT / "docs/benchmarks.md", help="Markdown report path")
@@ -226,8 +244,10 @@ def main() -> None:
     parser.add_argument("--broad", type=Path, default=ROOT.parent / "shared/data/broad", help="BROAD trials")
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3], help="twin boards (seeds)")
     parser.add_argument("--duration", type=float, default=60.0, help="seconds per twin scenario")
+    parser.add_argument("--jobs", type=int, default=2, help="simavr runs at a time (the ATmega328P section)")
     args = parser.parse_args()
     sections = estimator_sections(args.broad, args.output.parent / "benchmarks", tuple(args.seeds), args.duration)
+    sections += avr_section(args.jobs)
     rows = (
         attitude_rows(args.samples, args.repeats)
         + kalman_rows(args.samples // 10, args.repeats)

@@ -23,9 +23,10 @@ sys.path.insert(0, str(ROOT / "sim"))
 import avr_bench  # noqa: E402  (sim/ is not a package: the runner's driver lives beside the runner)
 
 #: Largest angle between the host's and the AVR's orientation, degrees. Both compute in
-#: IEEE float32 with correctly rounded + - × ÷ √ and without fused multiply-adds, so they
-#: part only where a library function rounds differently (avr-libc's against glibc's
-#: sinf, cosf, atan2f: an ulp or two). A float32 unit quaternion resolves 2·2⁻²⁴ rad
+#: IEEE float32 rounded to nearest (SSE on the host, avr-libc's float library on the AVR),
+#: without fused multiply-adds, so they part only where a routine rounds differently in
+#: its last place (avr-libc's against glibc's sinf, cosf, atan2f: an ulp or two; any
+#: basic operation avr-libc does not round exactly). A float32 unit quaternion resolves 2·2⁻²⁴ rad
 #: (7e-6°) and the seed filter's angles, kept in degrees up to 360, 2⁻¹⁵° (3e-5°). A
 #: difference left by one sample is carried by the filter's memory and meets new ones
 #: like a random walk over its slowest time constant (the heading's 20 s, 4000 samples
