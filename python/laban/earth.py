@@ -99,6 +99,8 @@ def magnetic_field(
     longitude_deg: float,
     altitude_km: float = 0.0,
     date: str | float | dt.date | None = None,
+    *,
+    coefficients: str = WMM_COEFFICIENTS,
 ) -> EarthField:
     """The WMM2025 field at a place and date (today when date is None).
 
@@ -107,6 +109,8 @@ def magnetic_field(
         longitude_deg: longitude, -180..360 (east positive).
         altitude_km: height above the WGS 84 ellipsoid, -1..850 km.
         date: the day as ISO YYYY-MM-DD, or a decimal year (2027.5); today when None.
+        coefficients: another coefficient file shipped with pygeomag (e.g.
+            "wmm/WMM_2015v2.COF" for a recording made in 2015-2019).
 
     A date outside 2025.0..2030.0 still gives the model's extrapolation, with a
     ModelValidityWarning and ``valid = False``.
@@ -121,7 +125,7 @@ def magnetic_field(
         raise ValueError(f"altitude {altitude_km} km is outside the model's -1..850 km")
     longitude = longitude_deg if longitude_deg < 180.0 else longitude_deg - 360.0
     day, year = resolve_date(date)
-    model = GeoMag(coefficients_file=WMM_COEFFICIENTS)
+    model = GeoMag(coefficients_file=coefficients)
     start, end = model.life_span
     valid = start <= year < end
     if not valid:
