@@ -80,6 +80,79 @@ def import_sunsided(directory: Path, output: Path | None) -> None:
     _write_imported(convert(directory), _import_output(directory, output))
 
 
+def _time_offset(value: str) -> str | float:
+    if value in ("file", "gyro"):
+        return value
+    try:
+        return float(value)
+    except ValueError:
+        raise click.BadParameter(f"{value!r}: give file, gyro or a number of seconds") from None
+
+
+@import_group.command("tyrex")
+@click.argument("trial_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@output_option
+@click.option(
+    "--qualisys",
+    type=click.Path(exists=True, dir_okay=False, path_type=Path),
+    help="The trial's motion capture (default: ROOT/qualisys/TRIAL.mat, ROOT being TRIAL_DIR/../..).",
+)
+@click.option("--day", help="Calibration day, e.g. d2 (default: the trial's loadTest line in AttitudeBenchmarks.m).")
+@click.option(
+    "--benchmark-code",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="The authors' AttitudeBenchmarks.m (default: ROOT/src/Benchmark/AttitudeBenchmarks.m).",
+)
+@click.option("--phone-calibration", is_flag=True, help="Use the phone's own bias and hard-iron estimates.")
+@click.option(
+    "--time-offset",
+    default="file",
+    show_default=True,
+    help="Phone → motion-capture time: file (timeAlignment.txt), gyro (where the rates agree best) or seconds.",
+)
+@friendly_errors
+def import_tyrex(
+    trial_dir: Path,
+    output: Path | None,
+    qualisys: Path | None,
+    day: str | None,
+    benchmark_code: Path | None,
+    phone_calibration: bool,
+    time_offset: str,
+) -> None:
+    """An Android trial of the smartphone benchmark (Michel et al., PerCom 2017, CeCILL 2.1).
+
+    TRIAL_DIR is ROOT/android/<Person>_<Phone>_<Dist|NoDist>_<Motion>. The rows are the
+    gyroscope's samples with their real phone times; the gyroscope and magnetometer are
+    calibrated as the authors do it (bias from the day's calib_gyr recording, hard and
+    soft iron from its calib_mag tumble, by Laban's own fits; the phone's own estimates,
+    with a warning, when those cannot be used), the accelerometer raw, the magnetometer
+    on the rows that got a new sample. The truth (phone → North-West-Up, magnetic north)
+    is the motion capture shifted by the time offset and interpolated by slerp, with two
+    rotations fitted to the trial applied: phone → rigid body (gyroscope against the
+    capture's body rates) and room → Earth (gravity's mean direction, the field's robust
+    mean heading); empty where the rigid body was not tracked. `movement` marks the rows
+    the authors score. Prints one line: samples, rate, calibration, the rotations and the
+    check of the time alignment against the gyroscope. iOS trials are refused.
+    """
+    from ..logfile import write_log
+    from ..tyrex import import_tyrex as convert
+    from ..tyrex import refuse_input_as_output
+
+    result = convert(
+        trial_dir,
+        qualisys=qualisys,
+        day=day,
+        benchmark_code=benchmark_code,
+        phone_calibration_only=phone_calibration,
+        time_offset=_time_offset(time_offset),
+    )
+    target = output if output is not None else Path(trial_dir.name + ".csv")
+    refuse_input_as_output(target, result.inputs)
+    write_log(target, result.log)
+    click.echo(f"wrote {target}: {result.summary()}")
+
+
 @main.command()
 @click.argument("log_file", type=click.Path(exists=True, dir_okay=False, path_type=Path))
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path), help="Image file.")
