@@ -22,6 +22,9 @@ from click.testing import CliRunner
 from scipy.spatial.transform import Rotation
 
 from laban.cli import main
+from laban.evaluation.broad_run import evaluate_estimators, laban_estimator
+from laban.evaluation.trial import Trial
+from laban.evaluation.tyrex import TYREX_TITLE, load_tyrex
 from laban.logfile import LogError, LogWarning, read_log
 from laban.tyrex import UnsupportedTrialError, import_tyrex, read_catalogue
 from laban.tyrex.catalogue import BENCHMARK_CODE
@@ -297,6 +300,48 @@ def test_command_refuses_to_overwrite_an_input(synthetic):
     assert result.exit_code == 1
     assert "one of the import's inputs" in result.output
     assert target.read_bytes() == before
+
+
+# --- the evaluation set -----------------------------------------------------------------------------
+
+
+def test_load_tyrex_scores_through_the_broad_code_path(synthetic):
+    with pytest.warns(LogWarning, match=REPEATED_STAMP):
+        trials = load_tyrex(synthetic.root)
+    (trial,) = trials
+    assert trial.groups == ["all", "NoDist", "AR"] and trial.motion == "AR" and not trial.disturbed
+    assert isinstance(trial.dt, np.ndarray) and trial.dt.shape == (trial.samples,)
+    np.testing.assert_allclose(trial.dt[1:], np.diff(trial.t))
+    assert trial.sample_period == pytest.approx(0.0050354, rel=1e-4)
+
+    def oracle(t: object) -> np.ndarray:
+        return np.where(np.isfinite(t.truth), t.truth, [1.0, 0.0, 0.0, 0.0])  # type: ignore[attr-defined]
+
+    report = evaluate_estimators({"truth": oracle, "laban": laban_estimator("laban")}, trials, title=TYREX_TITLE)
+    assert report.trials[synthetic.name]["truth"].total < 1e-3
+    assert report.groups["all"]["laban"].total < 10.0
+    assert report.text().startswith("tyrex")
+
+
+def test_trial_gives_estimators_one_period_or_one_per_sample():
+    arrays = {
+        "gyroscope": np.zeros((3, 3)),
+        "accelerometer": np.zeros((3, 3)),
+        "truth": np.zeros((3, 4)),
+        "movement": np.ones(3, dtype=bool),
+    }
+    even = Trial(name="even", magnetometer=np.zeros((3, 3)), sampling_rate=200.0, **arrays)
+    assert even.dt == even.sample_period == 0.005
+    uneven = Trial(
+        name="uneven",
+        magnetometer=np.zeros((3, 3)),
+        sampling_rate=200.0,
+        sample_periods=np.array([0.005, 0.004, 0.006]),
+        **arrays,
+    )
+    np.testing.assert_array_equal(uneven.dt, [0.005, 0.004, 0.006])
+    with pytest.raises(ValueError, match=r"magnetometer must have shape \(3, 3\)"):
+        Trial(name="bad", magnetometer=np.zeros((2, 3)), sampling_rate=200.0, **arrays)
 
 
 # --- real data ----------------------------------------------------------------------------------------

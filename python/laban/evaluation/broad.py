@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -26,7 +26,8 @@ import numpy as np
 import scipy.io
 
 from .. import geometry
-from .metrics import BoolArray, ErrorSummary, FloatArray, mean_summary, orientation_errors, rmse
+from .metrics import ErrorSummary, FloatArray, mean_summary, orientation_errors, rmse
+from .trial import Trial
 
 CATALOGUE_NAME = "trials.json"
 _EXPECTED = (
@@ -35,33 +36,15 @@ _EXPECTED = (
 )
 
 #: The estimator evaluate_broad runs: a trial in, (N, 4) quaternions body → NWU out.
-Estimator = Callable[["BroadTrial"], Any]
+Estimator = Callable[[Trial], Any]
 
 
-@dataclass(frozen=True, eq=False)
-class BroadTrial:
-    """One BROAD trial, its sensor data in SI units and its truth in Laban's frame."""
+@dataclass(frozen=True, eq=False, kw_only=True)
+class BroadTrial(Trial):
+    """One BROAD trial, its sensor data in SI units and its truth in Laban's frame
+    (constant rate: 285.714 Hz; every row has a magnetometer sample)."""
 
-    name: str  #: e.g. "01_undisturbed_slow_rotation_A"
     number: int  #: the trial's number in the benchmark, 1..39
-    gyroscope: FloatArray  #: (N, 3) angular rate in the IMU frame, rad/s
-    accelerometer: FloatArray  #: (N, 3) specific force in the IMU frame, m/s² (+g up at rest)
-    magnetometer: FloatArray  #: (N, 3) magnetic field in the IMU frame, µT
-    truth: FloatArray  #: (N, 4) optical truth (w, x, y, z), body → North-West-Up; NaN rows not seen
-    movement: BoolArray  #: (N,) samples that count for errors
-    sampling_rate: float  #: Hz (285.714 for BROAD)
-    groups: list[str] = field(default_factory=list)  #: groups from trials.json, e.g. ["all_trials", ...]
-    description: str = ""  #: the trial's description from trials.json
-
-    @property
-    def sample_period(self) -> float:
-        """Time between samples, s."""
-        return 1.0 / self.sampling_rate
-
-    @property
-    def samples(self) -> int:
-        """Number of samples N."""
-        return int(self.gyroscope.shape[0])
 
 
 def _read_catalogue(directory: Path) -> dict[str, Any]:
@@ -160,8 +143,9 @@ def load_broad(directory: str | Path) -> list[BroadTrial]:
     return sorted(trials, key=lambda trial: trial.number)
 
 
-def evaluate_broad(estimate: Estimator, trials: Iterable[BroadTrial]) -> dict[str, ErrorSummary]:
-    """BROAD's per-trial RMS errors (degrees) of an estimator, over each trial's movement phase.
+def evaluate_broad(estimate: Estimator, trials: Iterable[Trial]) -> dict[str, ErrorSummary]:
+    """BROAD's per-trial RMS errors (degrees) of an estimator, over each trial's movement phase
+    (any Trial: BROAD's, the tyrex benchmark's).
 
     Args:
         estimate: called with each trial; returns (N, 4) quaternions (w, x, y, z),
@@ -184,7 +168,7 @@ def evaluate_broad(estimate: Estimator, trials: Iterable[BroadTrial]) -> dict[st
     return results
 
 
-def _group_order(trials: Sequence[BroadTrial]) -> list[str]:
+def _group_order(trials: Sequence[Trial]) -> list[str]:
     """Groups in an order that keeps every trial's listed order (trials.json lists each
     trial's groups from general to specific), ties going to the group seen first."""
     first_seen: dict[str, int] = {}
@@ -202,7 +186,7 @@ def _group_order(trials: Sequence[BroadTrial]) -> list[str]:
     return order
 
 
-def group_table(results: Mapping[str, ErrorSummary], trials: Sequence[BroadTrial]) -> dict[str, ErrorSummary]:
+def group_table(results: Mapping[str, ErrorSummary], trials: Sequence[Trial]) -> dict[str, ErrorSummary]:
     """The mean per-trial RMS errors (degrees) of each BROAD group, as the benchmark reports them.
 
     Args:

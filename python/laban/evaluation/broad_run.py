@@ -1,4 +1,5 @@
-"""Laban's estimators on the BROAD trials: per trial, per group, with the worst trial."""
+"""Laban's estimators on the BROAD trials (or any evaluation set of Trials, such as the
+tyrex benchmark's): per trial, per group, with the worst trial."""
 
 from __future__ import annotations
 
@@ -10,21 +11,26 @@ import numpy as np
 from tqdm import tqdm
 
 from ..estimators import estimate
-from .broad import BroadTrial, evaluate_broad, group_table, load_broad
+from .broad import evaluate_broad, group_table, load_broad
 from .metrics import ErrorSummary
 from .report import summary_dict, table
+from .trial import Trial
 
-#: An estimator over a BROAD trial: (N, 4) body → NWU quaternions.
-TrialEstimator = Callable[[BroadTrial], np.ndarray]
+#: An estimator over a trial: (N, 4) body → NWU quaternions.
+TrialEstimator = Callable[[Trial], np.ndarray]
+
+#: The title of a BROAD report.
+BROAD_TITLE = "BROAD (Laidig et al., Data 6(7), 2021, CC BY 4.0): RMSE over movement samples, degrees"
 
 
 def laban_estimator(filter_name: str) -> TrialEstimator:
-    """One of Laban's estimators with its defaults, over a trial's arrays. BROAD's truth
-    is aligned to magnetic north, so no declination."""
+    """One of Laban's estimators with its defaults, over a trial's arrays and its dt (one
+    period, or one per sample where the trial's timing is irregular). The truth of BROAD
+    and of the tyrex trials is aligned to magnetic north, so no declination."""
 
-    def run(trial: BroadTrial) -> np.ndarray:
+    def run(trial: Trial) -> np.ndarray:
         return estimate(
-            trial.gyroscope, trial.accelerometer, trial.magnetometer, trial.sample_period, filter=filter_name
+            trial.gyroscope, trial.accelerometer, trial.magnetometer, trial.dt, filter=filter_name
         ).quaternions
 
     return run
@@ -36,6 +42,7 @@ class BroadReport:
 
     trials: dict[str, dict[str, ErrorSummary]]  #: trial → estimator → summary
     groups: dict[str, dict[str, ErrorSummary]]  #: group (all_trials first) → estimator → summary
+    title: str = BROAD_TITLE  #: the report's first line
 
     @property
     def estimators(self) -> list[str]:
@@ -47,7 +54,7 @@ class BroadReport:
         return name, self.trials[name][estimator]
 
     def text(self) -> str:
-        lines = ["BROAD (Laidig et al., Data 6(7), 2021, CC BY 4.0): RMSE over movement samples, degrees", ""]
+        lines = [self.title, ""]
         lines.append(table(self.trials, "trial"))
         lines += ["", table(self.groups, "group (mean of trials)"), ""]
         for name in self.estimators:
@@ -67,14 +74,19 @@ class BroadReport:
 
 
 def evaluate_estimators(
-    estimators: dict[str, TrialEstimator], trials: Sequence[BroadTrial], *, progress: bool = False
+    estimators: dict[str, TrialEstimator],
+    trials: Sequence[Trial],
+    *,
+    progress: bool = False,
+    title: str = BROAD_TITLE,
 ) -> BroadReport:
     """Runs each estimator over each trial (a progress bar on stderr when asked)."""
     per_estimator: dict[str, dict[str, ErrorSummary]] = {}
-    bar = tqdm(total=len(estimators) * len(trials), desc="BROAD", unit="trial", disable=not progress, leave=False)
+    label = title.split(" ", 1)[0]
+    bar = tqdm(total=len(estimators) * len(trials), desc=label, unit="trial", disable=not progress, leave=False)
     for name, run in estimators.items():
 
-        def counted(trial: BroadTrial, run: TrialEstimator = run, name: str = name) -> np.ndarray:
+        def counted(trial: Trial, run: TrialEstimator = run, name: str = name) -> np.ndarray:
             bar.set_postfix_str(f"{name} {trial.name[:24]}")
             result = run(trial)
             bar.update()
@@ -87,7 +99,7 @@ def evaluate_estimators(
     for name in estimators:
         for group, summary in group_table(per_estimator[name], list(trials)).items():
             group_rows.setdefault(group, {})[name] = summary
-    return BroadReport(trial_rows, group_rows)
+    return BroadReport(trial_rows, group_rows, title)
 
 
 def evaluate_trials(directory: str | Path, filters: Sequence[str], *, progress: bool = False) -> BroadReport:
