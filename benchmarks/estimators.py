@@ -5,6 +5,13 @@ BROAD: each filter over each of the 20 trials in ../shared/data/broad; its metri
 (RMSE over movement samples, degrees), per trial, per group, overall; truth aligned
 to magnetic north, so no declination anywhere.
 
+tyrex (opt-in, `run.py --tyrex`): the same over the smartphone benchmark's trials
+imported by laban.tyrex, same metric over the samples the authors score. The phone's
+samples carry their own periods: Laban's estimators get one dt per sample; the
+reference filters, which take one constant period, get the median one (the phone's
+steps are 5.035 ms to the microsecond except at rare gaps) and the magnetometer's
+last sample held on the rows between its samples.
+
 Twin: for each seed a board with realistic errors is calibrated from a simulated
 tumble (gyro bias and matrix, accelerometer, magnetometer: `laban calibrate all`),
 then each scenario is recorded on it and corrected with that calibration. The truth
@@ -17,7 +24,7 @@ reference filters' output is turned by it afterwards. The HMC5883L gives a field
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -28,18 +35,23 @@ from laban import geometry, twin
 from laban.calibration import calibrate_log
 from laban.estimators import FILTERS, estimate, settings_for
 from laban.evaluation.broad import BroadTrial, load_broad
-from laban.evaluation.broad_run import BroadReport, evaluate_estimators
+from laban.evaluation.broad_run import BROAD_TITLE, BroadReport, evaluate_estimators
 from laban.evaluation.logs import log_errors
+from laban.evaluation.trial import Trial
+from laban.evaluation.tyrex import TYREX_TITLE, load_tyrex
 
 #: Laban's estimators, then the references, by the names the tables use.
 LABAN_NAMES = {"seed": "Laban seed", "laban": "Laban laban", "smooth": "Laban smooth"}
 SCENARIOS = ("static", "tour", "rotations", "random", "vibration", "accel-bursts", "magnetic-disturbance")
-#: (gyroscope rad/s, accelerometer m/s², magnetometer µT or None, sample period s, declination °) → body → NWU
-Runner = Callable[[np.ndarray, np.ndarray, np.ndarray, float, float], np.ndarray]
+#: (gyroscope rad/s, accelerometer m/s², magnetometer µT or None, sample period s (one, or one per sample),
+#: declination °) → body → NWU
+Runner = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray | float, float], np.ndarray]
 
 
 def _laban_runner(name: str) -> Runner:
-    def run(gyr: np.ndarray, acc: np.ndarray, mag: np.ndarray, period: float, declination: float) -> np.ndarray:
+    def run(
+        gyr: np.ndarray, acc: np.ndarray, mag: np.ndarray, period: np.ndarray | float, declination: float
+    ) -> np.ndarray:
         settings = settings_for(name, declination)
         return estimate(gyr, acc, mag, period, filter=name, settings=settings).quaternions
 
@@ -47,9 +59,12 @@ def _laban_runner(name: str) -> Runner:
 
 
 def _reference_runner(adapter: Callable[..., np.ndarray]) -> Runner:
-    def run(gyr: np.ndarray, acc: np.ndarray, mag: np.ndarray, period: float, declination: float) -> np.ndarray:
+    def run(
+        gyr: np.ndarray, acc: np.ndarray, mag: np.ndarray, period: np.ndarray | float, declination: float
+    ) -> np.ndarray:
         held = _hold(mag)
-        quaternions = adapter(gyr, acc, held, period)
+        # The public filters take one constant period: the median of per-sample ones.
+        quaternions = adapter(gyr, acc, held, float(np.median(period)))
         if declination == 0.0:
             return quaternions
         # True heading = magnetic + declination: the turn whose heading is the declination.
@@ -85,14 +100,25 @@ def runners() -> dict[str, Runner]:
 # --- BROAD ---------------------------------------------------------------------------------
 
 
+def trial_report(trials: Sequence[Trial], estimators: dict[str, Runner], title: str = BROAD_TITLE) -> BroadReport:
+    """Every estimator over every trial (BROAD's or tyrex's), each given the trial's dt."""
+
+    def on_trial(run: Runner) -> Callable[[Trial], np.ndarray]:
+        return lambda trial: run(trial.gyroscope, trial.accelerometer, trial.magnetometer, trial.dt, 0.0)
+
+    runs = {name: on_trial(run) for name, run in estimators.items()}
+    return evaluate_estimators(runs, trials, progress=True, title=title)
+
+
 def broad_report(directory: Path, estimators: dict[str, Runner]) -> tuple[BroadReport, list[BroadTrial]]:
     trials = load_broad(directory)
+    return trial_report(trials, estimators), trials
 
-    def on_trial(run: Runner) -> Callable[[BroadTrial], np.ndarray]:
-        return lambda trial: run(trial.gyroscope, trial.accelerometer, trial.magnetometer, trial.sample_period, 0.0)
 
-    report = evaluate_estimators({name: on_trial(run) for name, run in estimators.items()}, trials, progress=True)
-    return report, trials
+def tyrex_report(root: Path, estimators: dict[str, Runner], time_offset: str = "file") -> BroadReport:
+    """The estimators over the tyrex trials under `root` (imported by laban.tyrex)."""
+    trials = load_tyrex(root, time_offset=time_offset, progress=True)
+    return trial_report(trials, estimators, TYREX_TITLE)
 
 
 def speed(estimators: dict[str, Runner], trial: BroadTrial) -> dict[str, float]:
@@ -215,6 +241,40 @@ def broad_markdown(report: BroadReport, speeds: dict[str, float], reference: str
     ]
     for trial, cells in report.trials.items():
         lines.append(f"| {trial} | " + " | ".join(f"{cells[n].total:.2f}" for n in names) + " |")
+    return lines
+
+
+def tyrex_markdown(report: BroadReport, reference: str = "VQF 9D") -> list[str]:
+    """The tyrex section: per group and per trial, total (heading / inclination) RMSE."""
+    names = report.estimators
+    overall = report.groups["all"]
+    base = overall.get(reference)
+    lines = [
+        "",
+        "## Orientation estimators on the tyrex smartphone benchmark",
+        "",
+        "The Android trials in ../shared/data/tyrex (T. Michel, P. Genevès, H. Fourati, N. Layaïda, *On Attitude "
+        "Estimation with Smartphones*, PerCom 2017, CeCILL 2.1), imported by `laban import tyrex` (docs/datasets.md): "
+        "RMSE over the samples the authors score, mean over trials, degrees; truth to magnetic north. Laban's "
+        "estimators take the phone's per-sample dt, the references its median period.",
+        "",
+        "| estimator | total | heading | inclination | total / " + reference + " |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for name in names:
+        s = overall[name]
+        ratio = f"{s.total / base.total:.2f}" if base else ""
+        lines.append(f"| {name} | {s.total:.2f} | {s.heading:.2f} | {s.inclination:.2f} | {ratio} |")
+    lines += ["", "Per group and per trial: total (heading / inclination), degrees.", "", *_header("group", names)]
+    for group, cells in report.groups.items():
+        lines.append(
+            f"| {group} | " + " | ".join(_cell(c.total, c.heading, c.inclination) for c in cells.values()) + " |"
+        )
+    lines += ["", *_header("trial", names)]
+    for trial, cells in report.trials.items():
+        lines.append(
+            f"| {trial} | " + " | ".join(_cell(c.total, c.heading, c.inclination) for c in cells.values()) + " |"
+        )
     return lines
 
 

@@ -196,11 +196,18 @@ def report(rows: list[Row], sizes: str, estimator_lines: list[str]) -> str:
     return "\n".join(lines)
 
 
-def estimator_sections(broad_dir: Path, figures: Path, seeds: tuple[int, ...], duration: float) -> list[str]:
+def estimator_sections(
+    broad_dir: Path, figures: Path, seeds: tuple[int, ...], duration: float, tyrex_dir: Path | None = None
+) -> list[str]:
     """The estimators against the reference filters (benchmarks/estimators.py)."""
     import estimators
 
     everyone = estimators.runners()
+    tyrex_lines: list[str] = []
+    if tyrex_dir is not None:
+        tyrex = estimators.tyrex_report(tyrex_dir, everyone)
+        print(tyrex.text())
+        tyrex_lines = estimators.tyrex_markdown(tyrex)
     report_, trials = estimators.broad_report(broad_dir, everyone)
     speeds = estimators.speed(everyone, trials[0])
     scores = estimators.simulated(seeds, duration, everyone)
@@ -214,6 +221,7 @@ def estimator_sections(broad_dir: Path, figures: Path, seeds: tuple[int, ...], d
     lines += estimators.simulated_markdown(scores, seeds, duration)
     lines += estimators.ideal_markdown(ideal)
     lines += ["", f"![Twin scenarios]({twin_plot.relative_to(figures.parent).as_posix()})", ""]
+    lines += tyrex_lines
     print(report_.text())
     return lines
 
@@ -224,10 +232,15 @@ def main() -> None:
     parser.add_argument("--samples", type=int, default=1_000_000, help="samples for the attitude batch paths")
     parser.add_argument("--repeats", type=int, default=5, help="repeats per timing (best kept)")
     parser.add_argument("--broad", type=Path, default=ROOT.parent / "shared/data/broad", help="BROAD trials")
+    parser.add_argument(
+        "--tyrex", type=Path, default=None, help="also the tyrex smartphone trials under this root (opt-in)"
+    )
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3], help="twin boards (seeds)")
     parser.add_argument("--duration", type=float, default=60.0, help="seconds per twin scenario")
     args = parser.parse_args()
-    sections = estimator_sections(args.broad, args.output.parent / "benchmarks", tuple(args.seeds), args.duration)
+    sections = estimator_sections(
+        args.broad, args.output.parent / "benchmarks", tuple(args.seeds), args.duration, args.tyrex
+    )
     rows = (
         attitude_rows(args.samples, args.repeats)
         + kalman_rows(args.samples // 10, args.repeats)
