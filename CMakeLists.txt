@@ -32,7 +32,7 @@ if(SKBUILD)
     set_property(TARGET laban_core PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
   endif()
   # Inside the module the core's functions need not be visible or interposable: calls
-  # between them (LabanAhrsRun -> LabanAhrsUpdate) are then direct and can be inlined.
+  # between them (LabanFilterRun -> LabanFilterUpdate) are then direct and can be inlined.
   set_target_properties(laban_core PROPERTIES C_VISIBILITY_PRESET hidden)
   target_compile_options(laban_core PRIVATE -fno-semantic-interposition)
   set(CMAKE_CXX_STANDARD 17)

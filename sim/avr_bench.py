@@ -158,9 +158,9 @@ class Section:
     """One input section the linker kept."""
 
     output: str  #: .text, .data, .bss ...
-    name: str  #: e.g. .text.LabanAhrsUpdate
+    name: str  #: e.g. .text.LabanFilterUpdate
     size: int  #: bytes
-    source: str  #: the object: "LabanAhrs.o", "libm.a(mulsf3x.o)"
+    source: str  #: the object: "LabanFilter.o", "libm.a(mulsf3x.o)"
     group: str  #: core, bench, libm, libgcc, libc, crt, fill (alignment padding)
 
 

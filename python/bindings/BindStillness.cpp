@@ -15,8 +15,8 @@ void BindStillness(nb::module_ &module) {
             return std::make_tuple(s.gyroThreshold, s.accelThreshold, s.maximumTilt, s.timeConstant,
                                    s.minimumDuration, s.maximumRateChange);
         },
-        "(gyro threshold rad/s, accel threshold m/s², maximum tilt rad, time constant s, minimum duration s, "
-        "maximum rate change rad/s)");
+        "(gyro threshold °/s, accel threshold m/s², maximum tilt degrees, time constant s, minimum duration s, "
+        "maximum rate change °/s)");
     module.def(
         "stillness_run",
         [](FloatRows3In gyroscope, FloatRows3In accelerometer, FloatIn dt, float gyroThreshold, float accelThreshold,

@@ -100,7 +100,7 @@ void BindAttitude(nb::module_ &module);
 void BindKalman2(nb::module_ &module);
 void BindGeometry(nb::module_ &module);
 void BindStillness(nb::module_ &module);
-void BindAhrs(nb::module_ &module);
+void BindFilter(nb::module_ &module);
 void BindSeedFilter(nb::module_ &module);
 
 }  // namespace laban_bindings

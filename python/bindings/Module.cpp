@@ -17,6 +17,6 @@ NB_MODULE(_core, module) {
     laban_bindings::BindKalman2(module);
     laban_bindings::BindGeometry(module);
     laban_bindings::BindStillness(module);
-    laban_bindings::BindAhrs(module);
+    laban_bindings::BindFilter(module);
     laban_bindings::BindSeedFilter(module);
 }

@@ -2,7 +2,7 @@
  * @file LabanBenchEstimator.c
  * @brief Every call the bench makes to an estimator, in one place: when an estimator's
  *        API changes, this is the file to edit. One variant per build:
- *        LABAN_BENCH_LABAN (LabanAhrs), LABAN_BENCH_SEED (LabanSeedFilter), or neither:
+ *        LABAN_BENCH_LABAN (LabanFilter), LABAN_BENCH_SEED (LabanSeedFilter), or neither:
  *        the baseline, which links no estimator (its flash and RAM are the bench's own).
  *
  * Each estimator runs with its documented default settings, as the host's
@@ -29,14 +29,14 @@ static void Quaternion(const LabanQuaternion q, float *const output) {
 #endif
 
 #if defined(LABAN_BENCH_LABAN)
-#include "LabanAhrs.h"
+#include "LabanFilter.h"
 
 const char LabanBenchEstimatorName[] = "laban";
-static LabanAhrs state;
+static LabanFilter state;
 
 uint16_t LabanBenchEstimatorStateSize(void) { return (uint16_t)sizeof state; }
 
-void LabanBenchEstimatorInitialise(void) { LabanAhrsInitialise(&state, &LabanAhrsDefaultSettings); }
+void LabanBenchEstimatorInitialise(void) { LabanFilterInitialise(&state, &LabanFilterDefaultSettings); }
 
 void LabanBenchEstimatorUpdate(const float *const input) {
     const LabanVector3 gyroscope = Row(input, LABAN_BENCH_GYROSCOPE);
@@ -44,11 +44,11 @@ void LabanBenchEstimatorUpdate(const float *const input) {
     const LabanVector3 magnetometer = Row(input, LABAN_BENCH_MAGNETOMETER);
     const float dt = input[LABAN_BENCH_DT];
     LABAN_STAGE(LABAN_STAGE_UPDATE);
-    LabanAhrsUpdate(&state, gyroscope, accelerometer, magnetometer, dt);
+    LabanFilterUpdate(&state, &gyroscope, &accelerometer, &magnetometer, dt);
     LABAN_STAGE(0);
 }
 
-void LabanBenchEstimatorOutput(float *const output) { Quaternion(LabanAhrsGetQuaternion(&state), output); }
+void LabanBenchEstimatorOutput(float *const output) { Quaternion(LabanFilterGetQuaternion(&state), output); }
 
 #elif defined(LABAN_BENCH_SEED)
 #include "LabanSeedFilter.h"

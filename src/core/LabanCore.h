@@ -9,9 +9,9 @@
 #ifndef LABAN_CORE_H
 #define LABAN_CORE_H
 
-#include "LabanAhrs.h"
+#include "LabanFilter.h"
 #include "LabanSeedFilter.h"
-#include "LabanSmooth.h"
+#include "LabanSmoothFilter.h"
 #include "LabanAttitude.h"
 #include "LabanAxisMap.h"
 #include "LabanCalibration.h"

@@ -1,10 +1,11 @@
 /**
  * @file LabanLevel.h
  * @brief Rotations that level a frame and turn it about the vertical: the pieces
- *        that Laban's estimators (LabanAhrs, LabanSmooth) share.
+ *        that Laban's estimators (LabanFilter, LabanSmoothFilter) share.
  *
  * Frames: a vector v given in some frame F with Z meant to be Up; the quaternions
  * rotate F onto a level frame (Z = Up) and turn frames about Up. Angles in radians.
+ * A turn about Up (cos(a/2), 0, 0, sin(a/2)) is kept as its two numbers (w, z).
  */
 #ifndef LABAN_LEVEL_H
 #define LABAN_LEVEL_H
@@ -16,44 +17,55 @@ extern "C" {
 #endif
 
 /**
- * The smallest rotation turning the direction of v onto +Z (about a horizontal
- * axis): (|v| + v_z, v_y, -v_x, 0) / sqrt(2 |v| (|v| + v_z)). Also writes, through
- * `correction` (nullable), the small-angle rotation vector (v_y, -v_x, 0) / |v| (rad).
- * A zero v, or one pointing (nearly) straight down, gives the identity and leaves
- * `correction` unchanged.
+ * The smallest rotation turning the direction of v (float[3]) onto +Z, about a
+ * horizontal axis: q = (|v| + v_z, v_y, -v_x, 0) / sqrt(2 |v| (|v| + v_z)) (float[4]),
+ * and through `correction` (float[2], nullable) the small-angle rotation vector
+ * (v_y, -v_x) / |v| (rad, its z is 0). A zero v, or one pointing (nearly) straight
+ * down, gives the identity, leaves `correction` unchanged and returns false.
  */
+bool LabanLevelUprightTo(float *q, const float *v, float *correction);
+
+/** LabanLevelUprightTo for structs (`correction` nullable, its z set to 0). */
 LabanQuaternion LabanLevelUpright(LabanVector3 v, LabanVector3 *correction);
 
 /** turn ⊗ q for a turn about Up, turn = (cos(a/2), 0, 0, sin(a/2)): 8 products. */
-static inline LabanQuaternion LabanLevelTurnAboutUp(const LabanQuaternion turn, const LabanQuaternion q) {
-    LabanQuaternion r;
-    r.w = turn.w * q.w - turn.z * q.z;
-    r.x = turn.w * q.x - turn.z * q.y;
-    r.y = turn.w * q.y + turn.z * q.x;
-    r.z = turn.w * q.z + turn.z * q.w;
-    return r;
-}
+LabanQuaternion LabanLevelTurnAboutUp(LabanQuaternion turn, LabanQuaternion q);
 
-/** The turn by `angle` (rad, counter-clockwise seen from above) about Up. */
+/**
+ * The turn by `angle` (rad, counter-clockwise seen from above, |angle| <= π) about
+ * Up, as (w, z) in turn[0..1]: the half angle's cosine and sine by their series, to
+ * 4e-6 (no libm call).
+ */
+void LabanLevelTurnTo(float *turn, float angle);
+
+/** The turn by `angle` (rad) about Up as a quaternion (w, 0, 0, z). */
 LabanQuaternion LabanLevelTurn(float angle);
 
 /**
- * atan2(y, x) of a field's horizontal part, rad: how far its horizontal part points
- * left (west) of +X (north). Near north (|y| < 0.25 x, the usual case once an
- * estimator has converged) the series t - t³/3 + t⁵/5 - t⁷/7 (error below 3e-6 rad),
- * else atan2f.
+ * a ⊗ b for two turns about Up, each (w, z), into out (may alias a or b), scaled back
+ * to unit length by one Newton step (rounding shrinks a product by about 1e-8).
  */
-float LabanLevelHeadingError(LabanVector3 field);
+void LabanLevelCompose(float *out, const float *a, const float *b);
+
+/**
+ * atan2(y, x), rad, to 1e-5 rad in every quadrant (0 for 0, 0): the odd minimax
+ * polynomial of atan on [-1, 1], one division, no libm call.
+ */
+float LabanLevelAtan2(float y, float x);
+
+/**
+ * The field's heading error, rad: atan2(y, x) of its horizontal part (x north, y
+ * west), clamped to ±limit (rad, below 14°; INFINITY for none); beyond the limit no
+ * atan2 is needed.
+ */
+float LabanLevelHeadingError(float x, float y, float limit);
 
 /**
  * Gain of a first-order low-pass filter: dt·rate (rate = 1/τ, 1/s), at most 1, but
  * never below 1/(n+1), so that the first n samples are averaged (start-up). No
- * division once the start-up is over.
+ * division once the start-up is over. *startUp (nullable) says whether 1/(n+1) won.
  */
-static inline float LabanLevelGain(const float dt, const float rate, const float count) {
-    const float steady = dt * rate < 1.0f ? dt * rate : 1.0f;
-    return (count + 1.0f) * steady < 1.0f ? 1.0f / (count + 1.0f) : steady;
-}
+float LabanLevelGain(float dt, float rate, float count, bool *startUp);
 
 #ifdef __cplusplus
 }

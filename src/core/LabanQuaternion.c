@@ -4,6 +4,29 @@
  */
 #include "LabanQuaternion.h"
 
+/* Out of line, not inline: the estimators call these from many places, and on the
+ * ATmega328P every float operation is a call with its register moves (the host's
+ * build inlines them across files, IPO). */
+LabanQuaternion LabanQuaternionMultiply(const LabanQuaternion a, const LabanQuaternion b) {
+    LabanQuaternion q;
+    q.w = a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z;
+    q.x = a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y;
+    q.y = a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x;
+    q.z = a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w;
+    return q;
+}
+
+LabanVector3 LabanQuaternionRotate(const LabanQuaternion q, const LabanVector3 v) {
+    /* v' = v + 2w (u × v) + 2 u × (u × v), with u the vector part. */
+    const LabanVector3 u = LabanVector3Make(q.x, q.y, q.z);
+    const LabanVector3 t = LabanVector3Scale(LabanVector3Cross(u, v), 2.0f);
+    return LabanVector3Add(LabanVector3Add(v, LabanVector3Scale(t, q.w)), LabanVector3Cross(u, t));
+}
+
+LabanVector3 LabanQuaternionRotateInverse(const LabanQuaternion q, const LabanVector3 v) {
+    return LabanQuaternionRotate(LabanQuaternionConjugate(q), v);
+}
+
 bool LabanQuaternionNormalise(const LabanQuaternion q, LabanQuaternion *const unit) {
     if (!isfinite(q.w) || !isfinite(q.x) || !isfinite(q.y) || !isfinite(q.z)) {
         return false;

@@ -36,15 +36,8 @@ static inline LabanQuaternion LabanQuaternionIdentity(void) {
     return q;
 }
 
-/** Hamilton product a ⊗ b (apply b first, then a). Inline: the estimator calls it per sample. */
-static inline LabanQuaternion LabanQuaternionMultiply(const LabanQuaternion a, const LabanQuaternion b) {
-    LabanQuaternion q;
-    q.w = a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z;
-    q.x = a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y;
-    q.y = a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x;
-    q.z = a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w;
-    return q;
-}
+/** Hamilton product a ⊗ b (apply b first, then a): 16 products, 12 sums. */
+LabanQuaternion LabanQuaternionMultiply(LabanQuaternion a, LabanQuaternion b);
 
 /** Conjugate (the inverse of a unit quaternion). */
 static inline LabanQuaternion LabanQuaternionConjugate(const LabanQuaternion q) {
@@ -52,18 +45,11 @@ static inline LabanQuaternion LabanQuaternionConjugate(const LabanQuaternion q) 
     return c;
 }
 
-/** v rotated by the unit quaternion q: body -> Earth for Laban's quaternions. */
-static inline LabanVector3 LabanQuaternionRotate(const LabanQuaternion q, const LabanVector3 v) {
-    /* v' = v + 2w (u × v) + 2 u × (u × v), with u the vector part. */
-    const LabanVector3 u = LabanVector3Make(q.x, q.y, q.z);
-    const LabanVector3 t = LabanVector3Scale(LabanVector3Cross(u, v), 2.0f);
-    return LabanVector3Add(LabanVector3Add(v, LabanVector3Scale(t, q.w)), LabanVector3Cross(u, t));
-}
+/** v rotated by the unit quaternion q (body -> Earth for Laban's quaternions): 18 products, 12 sums. */
+LabanVector3 LabanQuaternionRotate(LabanQuaternion q, LabanVector3 v);
 
-/** v rotated by the inverse of q: Earth -> body for Laban's quaternions. */
-static inline LabanVector3 LabanQuaternionRotateInverse(const LabanQuaternion q, const LabanVector3 v) {
-    return LabanQuaternionRotate(LabanQuaternionConjugate(q), v);
-}
+/** v rotated by the inverse of q (Earth -> body for Laban's quaternions). */
+LabanVector3 LabanQuaternionRotateInverse(LabanQuaternion q, LabanVector3 v);
 
 /**
  * Unit quaternion along q. Returns false and leaves *unit untouched when q is

@@ -32,7 +32,7 @@
  * With these, the filter's bandwidth is about 0.3 Hz: it smooths sensor noise but,
  * like the seed, has no defence against linear acceleration or magnetic disturbance
  * and has gimbal lock at pitch ±90° (cos θ is kept above 0.01 there). It is the
- * baseline that the "laban" estimator (LabanAhrs.h) is measured against.
+ * baseline that the "laban" estimator (LabanFilter.h) is measured against.
  *
  * Units: gyroscope rad/s, accelerometer m/s², magnetometer µT (NaN: no new sample),
  * body frame; angles in degrees; time in s.

@@ -1,137 +1,186 @@
 /**
  * @file LabanStillness.c
- * @brief Stillness detection from deviations about moving means.
+ * @brief Stillness detection from deviations about moving means, block by block.
+ *
+ * The arithmetic goes through LabanVector's loops: this detector runs inside the
+ * ATmega328P's estimator, where flash is counted.
  */
 #include "LabanStillness.h"
 
+#include <string.h>
+
+#include "LabanVector.h"
+
 const LabanStillnessSettings LabanStillnessDefaultSettings = LABAN_STILLNESS_DEFAULTS;
 
+static float Square(const float x) { return x * x; }
+
+void LabanStillnessSetSettings(LabanStillness *const detector, const LabanStillnessSettings *const settings) {
+    LabanStillnessCoefficients *const c = &detector->coefficients;
+    c->gyroThreshold2 = Square(LabanRadiansFromDegrees(settings->gyroThreshold));
+    c->accelThreshold2 = Square(settings->accelThreshold);
+    c->tilt2 = Square(LabanRadiansFromDegrees(settings->maximumTilt));
+    c->meanRate = settings->timeConstant > 0.0f ? 1.0f / settings->timeConstant : (float)INFINITY;
+    c->minimumDuration = settings->minimumDuration;
+    c->rateChange2 = Square(LabanRadiansFromDegrees(settings->maximumRateChange));
+}
+
 void LabanStillnessInitialise(LabanStillness *const detector, const LabanStillnessSettings *const settings) {
-    detector->settings = *settings;
-    detector->gyroMean = LabanVector3Make(0.0f, 0.0f, 0.0f);
-    detector->accelMean = LabanVector3Make(0.0f, 0.0f, 0.0f);
-    detector->accelAnchor = LabanVector3Make(0.0f, 0.0f, 1.0f);
-    detector->gyroAnchor = LabanVector3Make(0.0f, 0.0f, 0.0f);
-    detector->fieldMean = LabanVector3Make(0.0f, 0.0f, 0.0f);
-    detector->fieldAnchor = LabanVector3Make(0.0f, 0.0f, 0.0f);
-    detector->quietTime = 0.0f;
-    detector->sinceField = 0.0f;
-    detector->fieldAnchorTime = 0.0f;
-    detector->fieldAge = 0.0f;
-    detector->samples = 0.0f;
-    detector->initialised = false;
-    detector->fieldInitialised = false;
-    detector->fieldAnchored = false;
+    memset(detector, 0, sizeof *detector);
+    detector->accelAnchor[2] = 1.0f;
+    LabanStillnessSetSettings(detector, settings);
 }
 
-/* sin²(angle between a and b) < sin²(limit) ≈ limit², as |a × b|² < limit² |a|² |b|²:
- * no square root, no division. */
-static bool WithinAngle(const LabanVector3 a, const LabanVector3 b, const float limit) {
-    const LabanVector3 cross = LabanVector3Cross(a, b);
-    const float scale = LabanVector3Dot(a, a) * LabanVector3Dot(b, b);
-    return LabanVector3Dot(cross, cross) < limit * limit * scale && LabanVector3Dot(a, b) > 0.0f;
+void LabanStillnessBlockClear(LabanStillnessBlock *const block) { memset(block, 0, sizeof *block); }
+
+void LabanStillnessAccumulate(LabanStillnessBlock *const block, const float *const gyroscope,
+                              const float *const accelerometer, const float dt) {
+    LabanVectorAdd(block->gyroSum, gyroscope, 3);
+    LabanVectorAdd(block->accelSum, accelerometer, 3);
+    block->gyroSquares += LabanVectorDot(gyroscope, gyroscope, 3);
+    block->accelSquares += LabanVectorDot(accelerometer, accelerometer, 3);
+    block->duration += dt;
+    block->count += 1.0f;
 }
 
-/* Moves a mean towards a sample; returns the squared deviation of the sample from the old mean. */
-static float Follow(LabanVector3 *const mean, const LabanVector3 sample, const float alpha) {
-    const LabanVector3 deviation = LabanVector3Subtract(sample, *mean);
-    *mean = LabanVector3Add(*mean, LabanVector3Scale(deviation, alpha));
-    return LabanVector3Dot(deviation, deviation);
+/* sin²(angle between a and b) < limit2 (rad², small), as |a × b|² < limit2 |a|² |b|²: no
+ * square root, no division. */
+static bool WithinAngle(const float *const a, const float *const b, const float limit2) {
+    float cross[3];
+    LabanVectorCross(cross, a, b);
+    const float scale = LabanVectorDot(a, a, 3) * LabanVectorDot(b, b, 3);
+    return LabanVectorDot(cross, cross, 3) < limit2 * scale && LabanVectorDot(a, b, 3) > 0.0f;
 }
 
-bool LabanStillnessUpdate(LabanStillness *const detector, const LabanVector3 gyroscope,
-                          const LabanVector3 accelerometer, const float dt) {
-    if (!LabanVector3IsFinite(gyroscope) || !LabanVector3IsFinite(accelerometer) || !isfinite(dt) || dt < 0.0f) {
+/* Mean squared deviation of a block's samples from `mean`: Σ|x|²/n + mean·(mean - 2 x̄);
+ * then the mean moves towards the block's by alpha. */
+static float DeviationThenFollow(float *const mean, const float *const sum, const float squares,
+                                 const float inverseCount, const float alpha) {
+    float step[3]; /* mean - 2 x̄ */
+    memcpy(step, mean, sizeof step);
+    LabanVectorAxpy(step, -2.0f * inverseCount, sum, 3);
+    const float deviation = squares * inverseCount + LabanVectorDot(mean, step, 3);
+    float blockMean[3] = {0.0f, 0.0f, 0.0f};
+    LabanVectorAxpy(blockMean, inverseCount, sum, 3);
+    LabanVectorBlend(mean, blockMean, alpha, 3);
+    return deviation;
+}
+
+bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStillnessBlock *const block) {
+    const bool finite = LabanVectorIsFinite(block->gyroSum, 3) && LabanVectorIsFinite(block->accelSum, 3) &&
+                        isfinite(block->gyroSquares) && isfinite(block->accelSquares) && isfinite(block->duration);
+    if (!finite || !(block->count > 0.0f) || block->duration < 0.0f) {
         detector->quietTime = 0.0f;
         return false;
     }
+    const LabanStillnessCoefficients *const c = &detector->coefficients;
+    const float inverseCount = 1.0f / block->count;
     if (!detector->initialised) {
-        detector->gyroMean = gyroscope;
-        detector->accelMean = accelerometer;
+        (void)DeviationThenFollow(detector->gyroMean, block->gyroSum, block->gyroSquares, inverseCount, 1.0f);
+        (void)DeviationThenFollow(detector->accelMean, block->accelSum, block->accelSquares, inverseCount, 1.0f);
         detector->initialised = true;
-        detector->samples = 1.0f;
+        detector->blocks = 1.0f;
         detector->quietTime = 0.0f;
         return false;
     }
-    const LabanStillnessSettings *const s = &detector->settings;
+    const float dt = block->duration;
     detector->sinceField += dt;
-    /* dt/τ, but 1/n over the first samples: the means start as plain averages, so
-     * that the first sample's noise does not linger in them. */
-    const float steady = s->timeConstant > dt ? dt / s->timeConstant : 1.0f;
-    const float average = 1.0f / (detector->samples + 1.0f);
+    /* dt/τ, but 1/n over the first blocks: the means start as plain averages, so that
+     * the first block's noise does not linger in them. */
+    const float steady = dt * c->meanRate < 1.0f ? dt * c->meanRate : 1.0f;
+    const float average = 1.0f / (detector->blocks + 1.0f);
     const float alpha = average > steady ? average : steady;
     if (average > steady) {
-        detector->samples += 1.0f;
+        detector->blocks += 1.0f;
     }
-    const float gyroDeviation = Follow(&detector->gyroMean, gyroscope, alpha);
-    const float accelDeviation = Follow(&detector->accelMean, accelerometer, alpha);
-    bool quiet = gyroDeviation < s->gyroThreshold * s->gyroThreshold &&
-                 accelDeviation < s->accelThreshold * s->accelThreshold;
+    const float gyroDeviation =
+        DeviationThenFollow(detector->gyroMean, block->gyroSum, block->gyroSquares, inverseCount, alpha);
+    const float accelDeviation =
+        DeviationThenFollow(detector->accelMean, block->accelSum, block->accelSquares, inverseCount, alpha);
+    bool quiet = gyroDeviation < c->gyroThreshold2 && accelDeviation < c->accelThreshold2;
     if (quiet) {
         if (detector->quietTime <= 0.0f) {
-            detector->accelAnchor = detector->accelMean;
+            memcpy(detector->accelAnchor, detector->accelMean, sizeof detector->accelAnchor);
             detector->fieldAnchored = false;
         } else {
-            quiet = WithinAngle(detector->accelMean, detector->accelAnchor, s->maximumTilt);
+            quiet = WithinAngle(detector->accelMean, detector->accelAnchor, c->tilt2);
         }
     }
-    if (quiet && detector->quietTime >= s->minimumDuration) {
+    const bool wasQuietLongEnough = detector->quietTime >= c->minimumDuration;
+    if (quiet && wasQuietLongEnough) {
         /* Still: the gyroscope's mean, settled by now (5 τ after it came within
          * gyroThreshold), must stay where it was when the rest began. */
-        const LabanVector3 change = LabanVector3Subtract(detector->gyroMean, detector->gyroAnchor);
-        quiet = LabanVector3Dot(change, change) < s->maximumRateChange * s->maximumRateChange;
+        float change[3];
+        LabanVectorSubtract(change, detector->gyroMean, detector->gyroAnchor, 3);
+        quiet = LabanVectorDot(change, change, 3) < c->rateChange2;
     }
-    const bool wasQuietLongEnough = detector->quietTime >= s->minimumDuration;
     detector->quietTime = quiet ? detector->quietTime + dt : 0.0f;
-    if (!wasQuietLongEnough && detector->quietTime >= s->minimumDuration) {
-        detector->gyroAnchor = detector->gyroMean;
+    if (!wasQuietLongEnough && detector->quietTime >= c->minimumDuration) {
+        memcpy(detector->gyroAnchor, detector->gyroMean, sizeof detector->gyroAnchor);
     }
     return LabanStillnessIsStill(detector);
 }
 
-/* The part of v perpendicular to `up`, scaled by |up|² (no division). */
-static LabanVector3 Horizontal(const LabanVector3 v, const LabanVector3 up) {
-    return LabanVector3Subtract(LabanVector3Scale(v, LabanVector3Dot(up, up)), LabanVector3Scale(up, LabanVector3Dot(v, up)));
+bool LabanStillnessUpdate(LabanStillness *const detector, const LabanVector3 gyroscope,
+                          const LabanVector3 accelerometer, const float dt) {
+    LabanStillnessBlock block;
+    LabanStillnessBlockClear(&block);
+    if (!LabanVector3IsFinite(gyroscope) || !LabanVector3IsFinite(accelerometer) || !isfinite(dt) || dt < 0.0f) {
+        detector->quietTime = 0.0f;
+        return false;
+    }
+    const float gyro[3] = {gyroscope.x, gyroscope.y, gyroscope.z};
+    const float accel[3] = {accelerometer.x, accelerometer.y, accelerometer.z};
+    LabanStillnessAccumulate(&block, gyro, accel, dt);
+    return LabanStillnessUpdateBlock(detector, &block);
 }
 
-void LabanStillnessUpdateField(LabanStillness *const detector, const LabanVector3 magnetometer) {
-    if (!LabanVector3IsFinite(magnetometer) || !(LabanVector3Dot(magnetometer, magnetometer) > 0.0f)) {
+void LabanStillnessUpdateField(LabanStillness *const detector, const float *const magnetometer) {
+    if (!LabanVectorIsFinite(magnetometer, 3) || !(LabanVectorDot(magnetometer, magnetometer, 3) > 0.0f)) {
         return;
     }
     const float dt = detector->sinceField;
     detector->sinceField = 0.0f;
     if (!detector->fieldInitialised) {
-        detector->fieldMean = magnetometer;
+        memcpy(detector->fieldMean, magnetometer, sizeof detector->fieldMean);
         detector->fieldInitialised = true;
         return;
     }
     /* Averaged longer than the other sensors: the field's horizontal part is small
      * (20 µT against 0.2-0.7 µT of noise), and turns shorter than this are seen anyway. */
-    const float tau = 0.5f * detector->settings.minimumDuration;
-    const float alpha = tau > dt ? dt / tau : 1.0f;
-    (void)Follow(&detector->fieldMean, magnetometer, alpha);
-    detector->fieldAge = detector->fieldAge < 2.0f * tau ? detector->fieldAge + dt : detector->fieldAge;
-    if (detector->quietTime < tau || detector->fieldAge < 2.0f * tau) {
+    const float minimum = detector->coefficients.minimumDuration;
+    const float tau = 0.5f * minimum;
+    LabanVectorBlend(detector->fieldMean, magnetometer, tau > dt ? dt / tau : 1.0f, 3);
+    detector->fieldAge = detector->fieldAge < minimum ? detector->fieldAge + dt : detector->fieldAge;
+    if (detector->quietTime < tau || detector->fieldAge < minimum) {
         return; /* the mean has not yet settled (into the quiet period, or at all) */
     }
-    const LabanVector3 horizontal = Horizontal(detector->fieldMean, detector->accelMean);
+    /* The field's part perpendicular to the mean gravity, scaled by |gravity|² (no division). */
+    const float *const up = detector->accelMean;
+    float horizontal[3] = {0.0f, 0.0f, 0.0f};
+    LabanVectorAxpy(horizontal, LabanVectorDot(up, up, 3), detector->fieldMean, 3);
+    LabanVectorAxpy(horizontal, -LabanVectorDot(detector->fieldMean, up, 3), up, 3);
     if (!detector->fieldAnchored) {
-        detector->fieldAnchor = horizontal;
+        memcpy(detector->fieldAnchor, horizontal, sizeof detector->fieldAnchor);
         detector->fieldAnchorTime = detector->quietTime;
         detector->fieldAnchored = true;
-    } else if (!WithinAngle(horizontal, detector->fieldAnchor, detector->settings.maximumTilt)) {
+    } else if (!WithinAngle(horizontal, detector->fieldAnchor, detector->coefficients.tilt2)) {
         detector->quietTime = 0.0f; /* turning about the vertical */
     }
 }
 
 bool LabanStillnessIsStill(const LabanStillness *const detector) {
-    const float minimum = detector->settings.minimumDuration;
+    const float minimum = detector->coefficients.minimumDuration;
     if (detector->quietTime < minimum) {
         return false;
     }
     /* With a magnetometer, the field too must have been steady for the minimum duration. */
     const bool fieldPresent = detector->fieldInitialised && detector->sinceField < minimum;
     return !fieldPresent || (detector->fieldAnchored && detector->quietTime - detector->fieldAnchorTime >= minimum);
+}
+
+LabanVector3 LabanStillnessGetGyroMean(const LabanStillness *const detector) {
+    return LabanVector3Make(detector->gyroMean[0], detector->gyroMean[1], detector->gyroMean[2]);
 }
 
 size_t LabanStillnessRun(LabanStillness *const detector, const float *const gyroscope,

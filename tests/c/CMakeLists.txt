@@ -1,6 +1,6 @@
 # C unit tests of the core: one executable per module, each a ctest test.
 set(LABAN_C_TESTS test_mpu6050 test_hmc5883l test_qmc5883l test_attitude test_kalman2 test_quaternion
-                   test_earth test_stillness test_ahrs
+                   test_earth test_stillness test_filter
                    test_seed_filter test_smooth)
 
 foreach(test_name IN LISTS LABAN_C_TESTS)

@@ -1,10 +1,10 @@
-/* The offline estimator (LabanSmooth) against the causal one on synthetic motion with
+/* The offline estimator (LabanSmoothFilter) against the causal one on synthetic motion with
  * known truth: more accurate in inclination and heading, no lag on a drifting gyro,
  * the declination applied, no magnetometer and bad rows handled. */
 #include <stdlib.h>
 
 #include "LabanQuaternion.h"
-#include "LabanSmooth.h"
+#include "LabanSmoothFilter.h"
 #include "LabanTest.h"
 
 #define DT 0.005f
@@ -78,11 +78,11 @@ static Rms Score(const float *const quaternions, const int from) {
 static void TestAsAccurateAsCausal(void) {
     Make(LabanVector3Make(0.02f * (float)(PI / 180), -0.03f * (float)(PI / 180), 0.05f * (float)(PI / 180)));
     const float dt = DT;
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, &LabanSmoothDefaultSettings.estimator);
-    LabanAhrsRun(&ahrs, gyr, acc, mag, &dt, 0, COUNT, causal);
-    CHECK(LabanSmoothWorkspaceSize(COUNT) == 7 * COUNT);
-    LabanSmoothRun(&LabanSmoothDefaultSettings, gyr, acc, mag, &dt, 0, COUNT, smooth, work);
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, &LabanSmoothFilterDefaultSettings.estimator);
+    LabanFilterRun(&filter, gyr, acc, mag, &dt, 0, COUNT, causal);
+    CHECK(LabanSmoothFilterWorkspaceSize(COUNT) == 7 * COUNT);
+    LabanSmoothFilterRun(&LabanSmoothFilterDefaultSettings, gyr, acc, mag, &dt, 0, COUNT, smooth, work);
     const Rms c = Score(causal, 200), s = Score(smooth, 200);
     printf("causal inclination %.3f heading %.3f; smooth %.3f %.3f (RMS degrees)\n", c.inclination, c.heading,
            s.inclination, s.heading);
@@ -98,10 +98,10 @@ static void TestAsAccurateAsCausal(void) {
 static void TestNoLagOnDrift(void) {
     Make(LabanVector3Make(0, 0, 0.2f * (float)(PI / 180)));
     const float dt = DT;
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, &LabanSmoothDefaultSettings.estimator);
-    LabanAhrsRun(&ahrs, gyr, acc, mag, &dt, 0, COUNT, causal);
-    LabanSmoothRun(&LabanSmoothDefaultSettings, gyr, acc, mag, &dt, 0, COUNT, smooth, work);
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, &LabanSmoothFilterDefaultSettings.estimator);
+    LabanFilterRun(&filter, gyr, acc, mag, &dt, 0, COUNT, causal);
+    LabanSmoothFilterRun(&LabanSmoothFilterDefaultSettings, gyr, acc, mag, &dt, 0, COUNT, smooth, work);
     const Rms c = Score(causal, 2000), s = Score(smooth, 2000);
     printf("drift: mean heading error causal %.3f smooth %.3f; RMS %.3f %.3f\n", c.signedHeading, s.signedHeading,
            c.heading, s.heading);
@@ -114,10 +114,10 @@ static void TestNoLagOnDrift(void) {
 static void TestDeclinationAndNoMagnetometer(void) {
     Make(LabanVector3Make(0, 0, 0));
     const float dt = DT;
-    LabanSmoothSettings east = LabanSmoothDefaultSettings;
+    LabanSmoothFilterSettings east = LabanSmoothFilterDefaultSettings;
     east.estimator.declination = 10.0f;
-    LabanSmoothRun(&LabanSmoothDefaultSettings, gyr, acc, mag, &dt, 0, COUNT, smooth, work);
-    LabanSmoothRun(&east, gyr, acc, mag, &dt, 0, COUNT, causal, work);
+    LabanSmoothFilterRun(&LabanSmoothFilterDefaultSettings, gyr, acc, mag, &dt, 0, COUNT, smooth, work);
+    LabanSmoothFilterRun(&east, gyr, acc, mag, &dt, 0, COUNT, causal, work);
     for (int k = 0; k < COUNT; k += 997) {
         const LabanEuler a = LabanQuaternionToEuler((LabanQuaternion){smooth[4 * k], smooth[4 * k + 1],
                                                                        smooth[4 * k + 2], smooth[4 * k + 3]});
@@ -127,7 +127,7 @@ static void TestDeclinationAndNoMagnetometer(void) {
         CHECK_NEAR(b.roll, a.roll, 1e-3);
     }
     const Rms withField = Score(smooth, 200);
-    LabanSmoothRun(&LabanSmoothDefaultSettings, gyr, acc, NULL, &dt, 0, COUNT, smooth, work);
+    LabanSmoothFilterRun(&LabanSmoothFilterDefaultSettings, gyr, acc, NULL, &dt, 0, COUNT, smooth, work);
     const Rms without = Score(smooth, 200);
     CHECK_NEAR(without.inclination, withField.inclination, 0.05);
     for (int k = 0; k < 4 * COUNT; k++) CHECK(isfinite(smooth[k]));
@@ -142,14 +142,14 @@ static void TestBadRows(void) {
         mag[3 * k + 2] = INFINITY;
     }
     const float dt = DT;
-    LabanSmoothRun(&LabanSmoothDefaultSettings, gyr, acc, mag, &dt, 0, COUNT, smooth, work);
+    LabanSmoothFilterRun(&LabanSmoothFilterDefaultSettings, gyr, acc, mag, &dt, 0, COUNT, smooth, work);
     for (int k = 0; k < 4 * COUNT; k++) CHECK(isfinite(smooth[k]));
     const Rms r = Score(smooth, 200);
     CHECK(r.inclination < 1.0 && r.heading < 1.5);
-    LabanSmoothRun(&LabanSmoothDefaultSettings, gyr, acc, mag, &dt, 0, 1, smooth, work);
+    LabanSmoothFilterRun(&LabanSmoothFilterDefaultSettings, gyr, acc, mag, &dt, 0, 1, smooth, work);
     CHECK(isfinite(smooth[0]) && fabs(smooth[0] * smooth[0] + smooth[1] * smooth[1] + smooth[2] * smooth[2] +
                                       smooth[3] * smooth[3] - 1) < 1e-5);
-    LabanSmoothRun(&LabanSmoothDefaultSettings, gyr, acc, mag, &dt, 0, 0, smooth, work); /* nothing to do */
+    LabanSmoothFilterRun(&LabanSmoothFilterDefaultSettings, gyr, acc, mag, &dt, 0, 0, smooth, work); /* nothing to do */
 }
 
 int main(void) {

@@ -31,8 +31,8 @@ static void TestStillThenMoving(void) {
     /* Still after the 1 s minimum duration (plus a moment for the mean to settle). */
     CHECK(firstStill > 0 && firstStill * dt < 1.8);
     CHECK(LabanStillnessIsStill(&detector));
-    CHECK_NEAR(detector.gyroMean.x, 0.2, 0.002);
-    CHECK_NEAR(detector.gyroMean.z, 0.3, 0.002);
+    CHECK_NEAR(LabanStillnessGetGyroMean(&detector).x, 0.2, 0.002);
+    CHECK_NEAR(LabanStillnessGetGyroMean(&detector).z, 0.3, 0.002);
     /* Start turning at 20 °/s about X: no longer still within 0.2 s. */
     int firstMoving = -1;
     for (int k = 0; k < 200; k++) {
@@ -106,7 +106,8 @@ static void TestSteadyTurnAboutVertical(void) {
             const LabanVector3 field = Noisy(&random, LabanVector3Make((float)(20 * cos(angle)), (float)(-20 * sin(angle)), -40),
                                              0.5);
             LabanStillnessUpdate(&withField, gyro, accel, dt);
-            if (k % 3 == 0) LabanStillnessUpdateField(&withField, field); /* 67 Hz */
+            const float reading[3] = {field.x, field.y, field.z};
+            if (k % 3 == 0) LabanStillnessUpdateField(&withField, reading); /* 67 Hz */
             stillWith += LabanStillnessIsStill(&withField);
             stillWithout += LabanStillnessUpdate(&withoutField, gyro, accel, dt);
         }

@@ -83,8 +83,9 @@ def test_the_report_counts_every_sample(twin_random: avr_bench.Recording, report
     assert with_mag / len(mag) == pytest.approx(75.0 / 200.0, abs=0.01)
     assert report.with_mag.mean > report.without_mag.mean
     assert report.all.max == max(report.with_mag.max, report.without_mag.max)
-    # Without markers in the core, the whole update is stage "update".
-    assert report.stages["update"].mean == pytest.approx(report.all.mean)
+    # The stages the core marks add up to the whole update, sample by sample.
+    assert {"strapdown", "accelerometer", "magnetometer", "rest", "bias"} <= set(report.stages)
+    assert sum(stage.mean for stage in report.stages.values()) == pytest.approx(report.all.mean)
     assert report.ram.state > 0 and report.ram.stack > 0
     assert report.ram.static + report.ram.stack_program < avr_bench.UNO_SRAM_BYTES
 
@@ -177,7 +178,7 @@ def test_flash_split_adds_up_to_the_program(estimator: str) -> None:
     assert parts == flash.total
     assert flash.estimator == sum(flash.by_object.values())
     assert flash.float_library > 0  # software float: avr-libc's routines are linked
-    update = {"laban": "LabanAhrsUpdate", "seed": "LabanSeedFilterUpdate"}[estimator]
+    update = {"laban": "LabanFilterUpdate", "seed": "LabanSeedFilterUpdate"}[estimator]
     assert update in dict(flash.functions)
     assert flash.functions == sorted(flash.functions, key=lambda item: -item[1])
 

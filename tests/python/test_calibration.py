@@ -25,10 +25,10 @@ from laban.calibration import (
 )
 from laban.calibration.calfile import checksum
 from laban.calibration.gyro_matrix import calibrate_gyro_matrix
-from laban.calibration.stillness import runs
 from laban.cli import main
 from laban.geometry import apply_calibration, euler_from_quaternion
 from laban.logfile import Log, read_log
+from laban.stillness import runs
 from laban.twin import scenarios
 from laban.twin.imu import ImuErrors
 from laban.twin.magnetometer import MagnetometerErrors

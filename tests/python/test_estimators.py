@@ -11,10 +11,10 @@ from laban import twin
 from laban.estimators import (
     FILTERS,
     LabanFilter,
-    LabanSettings,
+    LabanFilterSettings,
     SeedFilter,
-    SeedSettings,
-    SmoothSettings,
+    SeedFilterSettings,
+    SmoothFilterSettings,
     estimate,
     settings_for,
 )
@@ -110,7 +110,7 @@ def test_gyro_offset_is_learned_at_rest():
     offset = np.radians([2.0, -1.5, 0.7])
     board = twin.ImuErrors(**{**errors_.__dict__, "gyro_bias": offset})
     sim = twin.simulate("static", 30.0, RATE, 2, imu_errors=board, magnetometer_errors=twin.MagnetometerErrors.ideal())
-    f = LabanFilter(LabanSettings(declination=float(sim.log.meta["declination_deg"])))
+    f = LabanFilter(LabanFilterSettings(declination=float(sim.log.meta["declination_deg"])))
     hold = slice(0, int(7.9 * RATE))
     f.run(sim.log.gyr[hold], sim.log.acc[hold], sim.log.mag[hold], 1 / RATE)
     assert f.diagnostics.still
@@ -123,7 +123,7 @@ def test_wrong_start_converges():
     sim = ideal("tour", 10.0)
     acc = sim.log.acc.copy()
     acc[0] += [4 * 9.81, 0, 0]
-    q = LabanFilter(LabanSettings(declination=float(sim.log.meta["declination_deg"]))).run(
+    q = LabanFilter(LabanFilterSettings(declination=float(sim.log.meta["declination_deg"]))).run(
         sim.log.gyr, acc, sim.log.mag, 1 / RATE
     )
     _, _, inclination, _ = errors(sim, q)
@@ -204,16 +204,37 @@ def test_bad_input_is_named():
         estimate(gyr, acc, None, [0.01, 0.01, -0.01, 0.01, 0.01])
     with pytest.raises(ValueError, match="unknown filter 'kalman'"):
         estimate(gyr, acc, None, 0.01, filter="kalman")
-    with pytest.raises(TypeError, match="smooth filter takes SmoothSettings"):
-        estimate(gyr, acc, None, 0.01, filter="smooth", settings=LabanSettings())
-    assert isinstance(settings_for("smooth"), SmoothSettings)
-    assert isinstance(settings_for("seed"), SeedSettings)
+    with pytest.raises(TypeError, match="smooth filter takes SmoothFilterSettings"):
+        estimate(gyr, acc, None, 0.01, filter="smooth", settings=LabanFilterSettings())
+    assert isinstance(settings_for("smooth"), SmoothFilterSettings)
+    assert isinstance(settings_for("seed"), SeedFilterSettings)
+
+
+def _header_defaults(header: str, macro: str) -> dict[str, float]:
+    """The `.field = value` pairs of a defaults macro in a C header (values in user units)."""
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "src/core" / header).read_text(encoding="utf-8")
+    body = text[text.index(f"#define {macro}") :].split("\n\n", 1)[0]
+    return {name: float(value) for name, value in re.findall(r"\.(\w+) = (-?[0-9.]+)f", body)}
+
+
+def _snake(name: str) -> str:
+    return "".join("_" + c.lower() if c.isupper() else c for c in name)
 
 
 def test_settings_defaults_come_from_the_core():
-    """The Python defaults are the C core's documented ones (read, not repeated)."""
-    laban = LabanSettings()
-    assert laban.mag_time_constant == pytest.approx(20.0)
-    assert laban.accel_time_constant == pytest.approx(3.0)
-    assert SmoothSettings().heading_time_constant == pytest.approx(2 * laban.mag_time_constant)
-    assert SeedSettings().tilt.r == pytest.approx(0.12)
+    """The Python defaults are the C headers' documented ones (read from the compiled
+    core, checked here against the headers' text), in the same user units."""
+    laban = LabanFilterSettings()
+    written = _header_defaults("LabanFilter.h", "LABAN_FILTER_DEFAULTS")
+    assert len(written) >= 15
+    for name, value in written.items():
+        assert getattr(laban, _snake(name)) == pytest.approx(value), name
+    rest = _header_defaults("LabanStillness.h", "LABAN_STILLNESS_DEFAULTS")
+    assert len(rest) == 6
+    for name, value in rest.items():
+        assert getattr(laban.rest, _snake(name)) == pytest.approx(value), name
+    assert repr(laban.bias_instability) == "0.01"  # the decimal written, not float32's digits
+    assert SeedFilterSettings().tilt.r == pytest.approx(0.12)

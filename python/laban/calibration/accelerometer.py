@@ -9,10 +9,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..geometry import apply_calibration
+from ..stillness import StillnessSettings, runs, still_mask
 from .coverage import FACES
 from .ellipsoid import FitError, geometric_fit
 from .errors import CalibrationError
-from .stillness import StillnessSettings, runs, still_mask
 
 FloatArray = NDArray[np.float64]
 

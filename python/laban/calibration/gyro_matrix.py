@@ -26,8 +26,8 @@ from scipy.spatial.transform import Rotation
 from .. import _core
 from ..attitude import heading, roll_pitch
 from ..geometry import apply_calibration, quaternion_from_euler
+from ..stillness import StillnessSettings, runs, still_mask
 from .errors import CalibrationError
-from .stillness import StillnessSettings, runs, still_mask
 
 FloatArray = NDArray[np.float64]
 

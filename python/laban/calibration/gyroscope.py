@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from ..stillness import StillnessSettings, runs, still_mask
 from .errors import CalibrationError
-from .stillness import StillnessSettings, runs, still_mask
 
 FloatArray = NDArray[np.float64]
 

@@ -12,7 +12,7 @@ from .. import _core
 from ..geometry import euler_from_quaternion
 from .inputs import sensor_block
 from .online import LabanFilter, SeedFilter
-from .settings import EstimatorSettings, LabanSettings, SeedSettings, SmoothSettings, settings_for
+from .settings import EstimatorSettings, LabanFilterSettings, SeedFilterSettings, SmoothFilterSettings, settings_for
 
 FloatArray = NDArray[np.float64]
 
@@ -50,19 +50,21 @@ def estimate(
     """
     chosen = settings if settings is not None else settings_for(filter)
     if filter == "smooth":
-        if not isinstance(chosen, SmoothSettings):
-            raise TypeError(f"the smooth filter takes SmoothSettings, got {type(chosen).__name__}")
+        if not isinstance(chosen, SmoothFilterSettings):
+            raise TypeError(f"the smooth filter takes SmoothFilterSettings, got {type(chosen).__name__}")
         block = sensor_block(gyr, acc, mag, dt)
         out = np.empty((block.count, 4), dtype=np.float32)
-        _core.smooth_run(chosen.as_dict(), block.gyroscope, block.accelerometer, block.magnetometer, block.dt, out)
+        _core.smooth_filter_run(
+            chosen.as_dict(), block.gyroscope, block.accelerometer, block.magnetometer, block.dt, out
+        )
         quaternions = out.astype(np.float64)
     elif filter == "laban":
-        if not isinstance(chosen, LabanSettings):
-            raise TypeError(f"the laban filter takes LabanSettings, got {type(chosen).__name__}")
+        if not isinstance(chosen, LabanFilterSettings):
+            raise TypeError(f"the laban filter takes LabanFilterSettings, got {type(chosen).__name__}")
         quaternions = LabanFilter(chosen).run(gyr, acc, mag, dt)
     elif filter == "seed":
-        if not isinstance(chosen, SeedSettings):
-            raise TypeError(f"the seed filter takes SeedSettings, got {type(chosen).__name__}")
+        if not isinstance(chosen, SeedFilterSettings):
+            raise TypeError(f"the seed filter takes SeedFilterSettings, got {type(chosen).__name__}")
         quaternions = SeedFilter(chosen).run(gyr, acc, mag, dt)
     else:
         raise ValueError(f"unknown filter {filter!r}: choose one of {', '.join(FILTERS)}")

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _core
 from ..geometry import euler_from_quaternion
 from .inputs import SensorBlock, sensor_block
-from .settings import LabanSettings, SeedSettings
+from .settings import LabanFilterSettings, SeedFilterSettings
 
 FloatArray = NDArray[np.float64]
 
@@ -26,17 +26,19 @@ class Diagnostics:
     """What the ``laban`` estimator knows about its inputs after the last sample."""
 
     initialised: bool  #: the first accelerometer reading has been seen
-    still: bool  #: at rest: the gyro bias is being learned
+    still: bool  #: at rest: the gyro bias follows the gyroscope
     magnetometer_disturbed: bool  #: the last field reading was rejected as disturbed
+    field_proven: bool  #: a reference field has been proven by turning the body
     field_reference: float  #: µT, the field magnitude taken as undisturbed
     dip_reference: float  #: degrees, its dip
-    gyro_bias: tuple[float, float, float]  #: rad/s, body frame
+    gyro_bias: tuple[float, float, float]  #: rad/s, body frame (the gyroscope's unit)
+    bias_uncertainty: float  #: °/s, one standard deviation
 
 
 class _Filter(ABC):
     """Shared block handling: input checks, output arrays, Euler angles."""
 
-    _core_filter: _core.Ahrs | _core.SeedFilter
+    _core_filter: _core.LabanFilter | _core.SeedFilter
 
     def run(self, gyr: ArrayLike, acc: ArrayLike, mag: ArrayLike | None, dt: ArrayLike | float) -> FloatArray:
         """Runs over a block of samples; returns (N, 4) body → NWU quaternions (w, x, y, z).
@@ -74,11 +76,11 @@ class _Filter(ABC):
 
 
 class LabanFilter(_Filter):
-    """The ``laban`` estimator (LabanAhrs), state kept between calls."""
+    """The ``laban`` estimator (LabanFilter in the C core), state kept between calls."""
 
-    def __init__(self, settings: LabanSettings | None = None) -> None:
-        self.settings = settings or LabanSettings()
-        self._core_filter: _core.Ahrs = _core.Ahrs(self.settings.as_dict())
+    def __init__(self, settings: LabanFilterSettings | None = None) -> None:
+        self.settings = settings or LabanFilterSettings()
+        self._core_filter: _core.LabanFilter = _core.LabanFilter(self.settings.as_dict())
 
     def copy(self) -> LabanFilter:
         """An independent copy of the estimator and its state (save/restore)."""
@@ -93,15 +95,14 @@ class LabanFilter(_Filter):
 
     @property
     def diagnostics(self) -> Diagnostics:
-        initialised, still, disturbed, norm, dip, bias = self._core_filter.diagnostics()
-        return Diagnostics(initialised, still, disturbed, norm, dip, bias)
+        return Diagnostics(*self._core_filter.diagnostics())
 
 
 class SeedFilter(_Filter):
     """The ``seed`` estimator (LabanSeedFilter): kalman2 on roll, pitch and heading."""
 
-    def __init__(self, settings: SeedSettings | None = None) -> None:
-        self.settings = settings or SeedSettings()
+    def __init__(self, settings: SeedFilterSettings | None = None) -> None:
+        self.settings = settings or SeedFilterSettings()
         s = self.settings
         self._core_filter: _core.SeedFilter = _core.SeedFilter(
             s.tilt.as_tuple(), s.heading.as_tuple(), float(s.declination)

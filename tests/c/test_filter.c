@@ -1,15 +1,21 @@
-/* Laban's estimator (LabanAhrs) on synthetic motion with known truth: frames, a split
+/* The laban estimator (LabanFilter) on synthetic motion with known truth: frames, a split
  * batch equal to one batch, convergence from a wrong start, gyro bias recovery, linear
- * acceleration, magnetic disturbance, the magnetometer's slower rate, and bad samples
- * that must not corrupt the state. */
+ * acceleration, magnetic disturbance and a new field, the magnetometer's slower rate,
+ * and bad samples that must not corrupt the state. */
 #include <string.h>
 
-#include "LabanAhrs.h"
+#include "LabanFilter.h"
 #include "LabanQuaternion.h"
 #include "LabanTest.h"
 
 #define DT 0.005f
 #define GRAVITY 9.81f
+
+/* One sample, by value (the filter takes pointers). */
+static void Update(LabanFilter *const filter, const LabanVector3 gyroscope, const LabanVector3 accelerometer,
+                   const LabanVector3 magnetometer, const float dt) {
+    LabanFilterUpdate(filter, &gyroscope, &accelerometer, &magnetometer, dt);
+}
 
 /* An Earth field (NWU, µT) with 60° dip, heading reference north. */
 static LabanVector3 Field(void) { return LabanVector3Make(25.0f, 0.0f, -43.3f); }
@@ -82,13 +88,13 @@ static LabanEuler HeadingTurn(const double t) { return Euler(0, 0, 30.0 + 20.0 *
 static void TestFrames(void) {
     const Trajectory trajectories[3] = {RollSwing, PitchSwing, HeadingTurn};
     for (int axis = 0; axis < 3; axis++) {
-        LabanAhrs ahrs;
-        LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
+        LabanFilter filter;
+        LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
         double worst[3] = {0, 0, 0};
         for (int k = 0; k < 4000; k++) { /* 20 s */
             const Sample s = Sense(trajectories[axis], k);
-            LabanAhrsUpdate(&ahrs, s.gyroscope, s.accelerometer, s.magnetometer, DT);
-            const LabanEuler estimate = LabanQuaternionToEuler(LabanAhrsGetQuaternion(&ahrs));
+            Update(&filter, s.gyroscope, s.accelerometer, s.magnetometer, DT);
+            const LabanEuler estimate = LabanQuaternionToEuler(LabanFilterGetQuaternion(&filter));
             const LabanEuler truth = trajectories[axis](k * (double)DT);
             const double d[3] = {LabanTestAngleDifference(estimate.roll, truth.roll),
                                  LabanTestAngleDifference(estimate.pitch, truth.pitch),
@@ -102,15 +108,15 @@ static void TestFrames(void) {
     }
     /* The direction, without LabanQuaternionFromEuler: turning at +0.5 rad/s about body X
      * from level, gravity seen from the body is (0, g sin φ, g cos φ) and roll = +φ. */
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
     for (int k = 0; k <= 400; k++) {
         const float phi = 0.5f * DT * (float)k;
         const LabanVector3 up = LabanVector3Make(0, sinf(phi), cosf(phi));
         const LabanVector3 field = LabanVector3Make(25.0f, -43.3f * up.y, -43.3f * up.z);
-        LabanAhrsUpdate(&ahrs, LabanVector3Make(0.5f, 0, 0), LabanVector3Scale(up, GRAVITY), field, DT);
+        Update(&filter, LabanVector3Make(0.5f, 0, 0), LabanVector3Scale(up, GRAVITY), field, DT);
     }
-    const LabanEuler rolled = LabanQuaternionToEuler(LabanAhrsGetQuaternion(&ahrs));
+    const LabanEuler rolled = LabanQuaternionToEuler(LabanFilterGetQuaternion(&filter));
     CHECK_NEAR(rolled.roll, 0.5 * DT * 400 * 180 / 3.14159265358979, 0.05);
     CHECK_NEAR(rolled.pitch, 0, 0.05);
     CHECK_NEAR(LabanTestAngleDifference(rolled.heading, 0), 0, 0.05);
@@ -146,17 +152,17 @@ static void TestSplitBatch(void) {
     /* A residual gyro offset after calibration (0.02-0.03 °/s). */
     MakeTumble(TUMBLE_COUNT, LabanVector3Make(0.0004f, -0.0003f, 0.0005f), 3, gyr, acc, mag, truth);
     const float dt = DT;
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
-    LabanAhrsRun(&ahrs, gyr, acc, mag, &dt, 0, TUMBLE_COUNT, whole);
-    LabanAhrs first;
-    LabanAhrsInitialise(&first, &LabanAhrsDefaultSettings);
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
+    LabanFilterRun(&filter, gyr, acc, mag, &dt, 0, TUMBLE_COUNT, whole);
+    LabanFilter first;
+    LabanFilterInitialise(&first, &LabanFilterDefaultSettings);
     const size_t half = 7001;
-    LabanAhrsRun(&first, gyr, acc, mag, &dt, 0, half, split);
-    LabanAhrs saved;
+    LabanFilterRun(&first, gyr, acc, mag, &dt, 0, half, split);
+    LabanFilter saved;
     memcpy(&saved, &first, sizeof saved);
-    LabanAhrsInitialise(&first, &LabanAhrsDefaultSettings); /* the original is gone */
-    LabanAhrsRun(&saved, &gyr[3 * half], &acc[3 * half], &mag[3 * half], &dt, 0, TUMBLE_COUNT - half,
+    LabanFilterInitialise(&first, &LabanFilterDefaultSettings); /* the original is gone */
+    LabanFilterRun(&saved, &gyr[3 * half], &acc[3 * half], &mag[3 * half], &dt, 0, TUMBLE_COUNT - half,
                  &split[4 * half]);
     CHECK(memcmp(whole, split, sizeof whole) == 0);
     /* And the tumble is tracked: noise of 0.1 °/s and 0.03 m/s², 60 s of turns at up to
@@ -174,17 +180,17 @@ static void TestSplitBatch(void) {
  * first reading thrown off by a knock (4 g sideways: 76° of tilt) and a first field
  * 90° off are forgotten as 1/n: the knock's weight is 4 g against n samples of 1 g. */
 static void TestWrongStart(void) {
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
     const Sample first = Sense(Tumble, 0);
     const LabanVector3 knock = LabanVector3Add(first.accelerometer, LabanVector3Make(4 * GRAVITY, 0, 0));
     const LabanVector3 wrongField = LabanVector3Make(first.magnetometer.y, -first.magnetometer.x, first.magnetometer.z);
-    LabanAhrsUpdate(&ahrs, first.gyroscope, knock, wrongField, DT);
+    Update(&filter, first.gyroscope, knock, wrongField, DT);
     double inclinationAt1s = 0, totalAt5s = 0;
     for (int k = 1; k <= 1000; k++) {
         const Sample s = Sense(Tumble, k);
-        LabanAhrsUpdate(&ahrs, s.gyroscope, s.accelerometer, s.magnetometer, DT);
-        const Errors e = Compare(LabanAhrsGetQuaternion(&ahrs), s.truth);
+        Update(&filter, s.gyroscope, s.accelerometer, s.magnetometer, DT);
+        const Errors e = Compare(LabanFilterGetQuaternion(&filter), s.truth);
         if (k == 200) inclinationAt1s = e.inclination;
         if (k == 1000) totalAt5s = e.total;
     }
@@ -199,24 +205,26 @@ static LabanEuler Still(const double t) {
     return Euler(10, -5, 120);
 }
 
-/* A gyro offset of 0.5 °/s per axis is learned at rest within seconds, to 0.01 °/s,
- * and the drift it caused before is corrected with magTimeConstant. Without any rest,
- * in motion, it is learned from the corrections' drift, more slowly (minutes: the
- * drift seen in the inertial frame turns with the body and is partly filtered away). */
+/* A gyro offset of 0.5 °/s per axis is learned at rest within seconds: 15 s after the
+ * rest is found, to e^(-15 s / restBiasTimeConstant) = 0.06 % and the noise of the
+ * block means averaged over restBiasTimeConstant (0.004 °/s; checked to 0.01 °/s), and
+ * the drift it caused before is corrected with
+ * magTimeConstant. Without any rest, in motion, it is learned from the corrections'
+ * drift, more slowly. */
 static void TestBiasRecovery(void) {
     const float offset = 0.5f * LABAN_RADIANS_PER_DEGREE;
     const LabanVector3 bias = LabanVector3Make(offset, -offset, offset);
     LabanTestRandom random = {7};
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
     int restStart = -1;
     for (int k = 0; k < 12000; k++) { /* 60 s still */
         const Sample s = Sense(Still, k);
-        LabanAhrsUpdate(&ahrs, Noisy(&random, LabanVector3Add(s.gyroscope, bias), 0.002),
-                        Noisy(&random, s.accelerometer, 0.03), Noisy(&random, s.magnetometer, 0.5), DT);
-        if (restStart < 0 && LabanAhrsGetDiagnostics(&ahrs).still) restStart = k;
-        if (k == 2000) {
-            const LabanAhrsDiagnostics d = LabanAhrsGetDiagnostics(&ahrs);
+        Update(&filter, Noisy(&random, LabanVector3Add(s.gyroscope, bias), 0.002), Noisy(&random, s.accelerometer, 0.03),
+               Noisy(&random, s.magnetometer, 0.5), DT);
+        if (restStart < 0 && LabanFilterGetDiagnostics(&filter).still) restStart = k;
+        if (restStart > 0 && k == restStart + 3000) {
+            const LabanFilterDiagnostics d = LabanFilterGetDiagnostics(&filter);
             const double perDegree = 1.0 / LABAN_RADIANS_PER_DEGREE;
             CHECK_NEAR(d.bias.x * perDegree, 0.5, 0.01);
             CHECK_NEAR(d.bias.y * perDegree, -0.5, 0.01);
@@ -228,32 +236,32 @@ static void TestBiasRecovery(void) {
     CHECK(restStart > 0 && restStart * DT < 2.5);
     /* The drift before the bias was learned, about 0.5 °/s·(2 s + restBiasTimeConstant),
      * is corrected with magTimeConstant: e^(-56/20) of 2° left after 60 s. */
-    const Errors atRest = Compare(LabanAhrsGetQuaternion(&ahrs), Sense(Still, 12000).truth);
+    const Errors atRest = Compare(LabanFilterGetQuaternion(&filter), Sense(Still, 12000).truth);
     CHECK_NEAR(atRest.inclination, 0, 0.1);
     CHECK_NEAR(atRest.heading, 0, 0.25);
 
-    LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
+    LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
     double worstLate = 0;
     for (int k = 0; k < 80000; k++) { /* 400 s of tumbling, never still */
         const Sample s = Sense(Tumble, k);
-        LabanAhrsUpdate(&ahrs, Noisy(&random, LabanVector3Add(s.gyroscope, bias), 0.002),
-                        Noisy(&random, s.accelerometer, 0.03), Noisy(&random, s.magnetometer, 0.5), DT);
-        CHECK(!LabanAhrsGetDiagnostics(&ahrs).still);
+        Update(&filter, Noisy(&random, LabanVector3Add(s.gyroscope, bias), 0.002), Noisy(&random, s.accelerometer, 0.03),
+               Noisy(&random, s.magnetometer, 0.5), DT);
+        CHECK(!LabanFilterGetDiagnostics(&filter).still);
         if (k == 60000) {
             /* After 300 s the offset is at least half learned on every axis. */
-            const LabanAhrsDiagnostics d = LabanAhrsGetDiagnostics(&ahrs);
+            const LabanFilterDiagnostics d = LabanFilterGetDiagnostics(&filter);
             CHECK_NEAR(d.bias.x, bias.x, 0.5 * offset);
             CHECK_NEAR(d.bias.y, bias.y, 0.5 * offset);
             CHECK_NEAR(d.bias.z, bias.z, 0.5 * offset);
         }
-        if (k > 70000) worstLate = fmax(worstLate, Compare(LabanAhrsGetQuaternion(&ahrs), s.truth).total);
+        if (k > 70000) worstLate = fmax(worstLate, Compare(LabanFilterGetQuaternion(&filter), s.truth).total);
     }
     CHECK_NEAR(worstLate, 0, 1.5);
 }
 
 static void TestLinearAcceleration(void) {
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
     double worst = 0;
     for (int k = 0; k < 8000; k++) {
         const Sample s = Sense(PitchSwing, k);
@@ -262,18 +270,18 @@ static void TestLinearAcceleration(void) {
         /* Out and back: +5 m/s² then -5 m/s² along North, the body ends where it started. */
         const float push = t > 5.0 && phase < 1.0 ? (phase < 0.5f ? 5.0f : -5.0f) : 0.0f;
         const LabanVector3 a = LabanQuaternionRotateInverse(s.truth, LabanVector3Make(push, 0, GRAVITY));
-        LabanAhrsUpdate(&ahrs, s.gyroscope, a, s.magnetometer, DT);
-        worst = fmax(worst, Compare(LabanAhrsGetQuaternion(&ahrs), s.truth).inclination);
+        Update(&filter, s.gyroscope, a, s.magnetometer, DT);
+        worst = fmax(worst, Compare(LabanFilterGetQuaternion(&filter), s.truth).inclination);
     }
-    const double deltaV = 2.5, tau = LabanAhrsDefaultSettings.accelTimeConstant;
+    const double deltaV = 2.5, tau = LabanFilterDefaultSettings.accelTimeConstant;
     CHECK_NEAR(worst, 0, atan(2 * deltaV / (exp(1.0) * tau) / GRAVITY) * 180 / 3.14159265358979);
 }
 
 /* A magnet brought near for 10 s (field 60 % stronger and turned 40°): flagged, heading
  * held on the gyroscope within 1°, and roll and pitch untouched. */
 static void TestMagneticDisturbance(void) {
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
     double worstHeading = 0, worstInclination = 0;
     int flagged = 0;
     for (int k = 0; k < 12000; k++) {
@@ -284,14 +292,14 @@ static void TestMagneticDisturbance(void) {
             const LabanQuaternion turn = LabanQuaternionFromEuler(Euler(0, 0, 40));
             m = LabanQuaternionRotateInverse(s.truth, LabanVector3Scale(LabanQuaternionRotate(turn, Field()), 1.6f));
         }
-        LabanAhrsUpdate(&ahrs, s.gyroscope, s.accelerometer, m, DT);
-        const Errors e = Compare(LabanAhrsGetQuaternion(&ahrs), s.truth);
+        Update(&filter, s.gyroscope, s.accelerometer, m, DT);
+        const Errors e = Compare(LabanFilterGetQuaternion(&filter), s.truth);
         worstHeading = fmax(worstHeading, e.heading);
         worstInclination = fmax(worstInclination, e.inclination);
-        flagged += magnet && LabanAhrsGetDiagnostics(&ahrs).magDisturbed;
+        flagged += magnet && LabanFilterGetDiagnostics(&filter).magDisturbed;
     }
     CHECK(flagged > 1900);
-    CHECK(!LabanAhrsGetDiagnostics(&ahrs).magDisturbed);
+    CHECK(!LabanFilterGetDiagnostics(&filter).magDisturbed);
     CHECK_NEAR(worstHeading, 0, 1.0);
     CHECK_NEAR(worstInclination, 0, 0.05);
 }
@@ -301,22 +309,22 @@ static void TestMagneticDisturbance(void) {
  * pitch exactly when the bias is not learned in motion; with it, the field reaches the
  * tilt only through the gyro bias, and by a little. */
 static void TestMagnetometerNeverTilts(void) {
-    LabanAhrsSettings fixedBias = LabanAhrsDefaultSettings;
-    fixedBias.biasTimeConstant = 1e30f;
-    const LabanAhrsSettings *const settings[2] = {&fixedBias, &LabanAhrsDefaultSettings};
+    LabanFilterSettings fixedBias = LabanFilterDefaultSettings;
+    fixedBias.biasMeasurementNoise = 1e30f;
+    const LabanFilterSettings *const settings[2] = {&fixedBias, &LabanFilterDefaultSettings};
     const double tolerance[2] = {1e-3, 0.2};
     const LabanQuaternion skew = LabanQuaternionFromEuler(Euler(20, 0, 30));
     for (int i = 0; i < 2; i++) {
-        LabanAhrs a, b;
-        LabanAhrsInitialise(&a, settings[i]);
-        LabanAhrsInitialise(&b, settings[i]);
+        LabanFilter a, b;
+        LabanFilterInitialise(&a, settings[i]);
+        LabanFilterInitialise(&b, settings[i]);
         double worst = 0;
         for (int k = 0; k < 6000; k++) {
             const Sample s = Sense(Tumble, k);
-            LabanAhrsUpdate(&a, s.gyroscope, s.accelerometer, s.magnetometer, DT);
+            Update(&a, s.gyroscope, s.accelerometer, s.magnetometer, DT);
             const LabanVector3 skewed = LabanQuaternionRotateInverse(s.truth, LabanQuaternionRotate(skew, Field()));
-            LabanAhrsUpdate(&b, s.gyroscope, s.accelerometer, skewed, DT);
-            worst = fmax(worst, Compare(LabanAhrsGetQuaternion(&a), LabanAhrsGetQuaternion(&b)).inclination);
+            Update(&b, s.gyroscope, s.accelerometer, skewed, DT);
+            worst = fmax(worst, Compare(LabanFilterGetQuaternion(&a), LabanFilterGetQuaternion(&b)).inclination);
         }
         CHECK_NEAR(worst, 0, tolerance[i]);
     }
@@ -326,8 +334,8 @@ static void TestMagnetometerNeverTilts(void) {
  * negative dt are skipped: the state stays finite and the estimate tracks. Missing
  * magnetometer samples (every 4th present, as at 50 Hz) still give the heading. */
 static void TestBadSamples(void) {
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
     double worst = 0;
     for (int k = 0; k < 8000; k++) {
         const Sample s = Sense(Tumble, k);
@@ -341,45 +349,45 @@ static void TestBadSamples(void) {
         }
         if (k % 97 == 50) {
             /* A bad row in place of a sample: its time is lost too. */
-            LabanAhrsUpdate(&ahrs, LabanVector3Make(NAN, 0, 0), a, m, dt);
-            LabanAhrsUpdate(&ahrs, g, LabanVector3Make(0, NAN, 0), m, dt);
-            LabanAhrsUpdate(&ahrs, g, a, m, -1.0f);
-            LabanAhrsUpdate(&ahrs, g, a, m, NAN);
+            Update(&filter, LabanVector3Make(NAN, 0, 0), a, m, dt);
+            Update(&filter, g, LabanVector3Make(0, NAN, 0), m, dt);
+            Update(&filter, g, a, m, -1.0f);
+            Update(&filter, g, a, m, NAN);
         }
-        LabanAhrsUpdate(&ahrs, g, a, m, dt);
-        const LabanQuaternion q = LabanAhrsGetQuaternion(&ahrs);
+        Update(&filter, g, a, m, dt);
+        const LabanQuaternion q = LabanFilterGetQuaternion(&filter);
         CHECK(isfinite(q.w) && isfinite(q.x) && isfinite(q.y) && isfinite(q.z));
         if (k > 200) worst = fmax(worst, Compare(q, s.truth).total);
     }
     CHECK_NEAR(worst, 0, 0.1);
-    const LabanAhrsDiagnostics d = LabanAhrsGetDiagnostics(&ahrs);
+    const LabanFilterDiagnostics d = LabanFilterGetDiagnostics(&filter);
     CHECK(isfinite(d.bias.x) && isfinite(d.bias.y) && isfinite(d.bias.z) && isfinite(d.magNormReference));
     CHECK_NEAR(d.magNormReference, LabanVector3Norm(Field()), 0.05);
     CHECK_NEAR(d.magDipReference, 60.0, 0.1);
     /* Without any magnetometer the state is still finite and roll/pitch are right. */
-    LabanAhrsInitialise(&ahrs, &LabanAhrsDefaultSettings);
+    LabanFilterInitialise(&filter, &LabanFilterDefaultSettings);
     for (int k = 0; k < 2000; k++) {
         const Sample s = Sense(Tumble, k);
-        LabanAhrsUpdate(&ahrs, s.gyroscope, s.accelerometer, LabanVector3Make(NAN, NAN, NAN), DT);
-        if (k > 10) worst = fmax(worst, Compare(LabanAhrsGetQuaternion(&ahrs), s.truth).inclination);
+        Update(&filter, s.gyroscope, s.accelerometer, LabanVector3Make(NAN, NAN, NAN), DT);
+        if (k > 10) worst = fmax(worst, Compare(LabanFilterGetQuaternion(&filter), s.truth).inclination);
     }
     CHECK_NEAR(worst, 0, 0.1);
 }
 
 /* The declination setting turns the output heading east by that much, nothing else. */
 static void TestDeclination(void) {
-    LabanAhrsSettings settings = LabanAhrsDefaultSettings;
+    LabanFilterSettings settings = LabanFilterDefaultSettings;
     settings.declination = -12.5f;
-    LabanAhrs magnetic, geographic;
-    LabanAhrsInitialise(&magnetic, &LabanAhrsDefaultSettings);
-    LabanAhrsInitialise(&geographic, &settings);
+    LabanFilter magnetic, geographic;
+    LabanFilterInitialise(&magnetic, &LabanFilterDefaultSettings);
+    LabanFilterInitialise(&geographic, &settings);
     for (int k = 0; k < 400; k++) {
         const Sample s = Sense(Still, k);
-        LabanAhrsUpdate(&magnetic, s.gyroscope, s.accelerometer, s.magnetometer, DT);
-        LabanAhrsUpdate(&geographic, s.gyroscope, s.accelerometer, s.magnetometer, DT);
+        Update(&magnetic, s.gyroscope, s.accelerometer, s.magnetometer, DT);
+        Update(&geographic, s.gyroscope, s.accelerometer, s.magnetometer, DT);
     }
-    const LabanEuler m = LabanQuaternionToEuler(LabanAhrsGetQuaternion(&magnetic));
-    const LabanEuler g = LabanQuaternionToEuler(LabanAhrsGetQuaternion(&geographic));
+    const LabanEuler m = LabanQuaternionToEuler(LabanFilterGetQuaternion(&magnetic));
+    const LabanEuler g = LabanQuaternionToEuler(LabanFilterGetQuaternion(&geographic));
     CHECK_NEAR(LabanTestAngleDifference(g.heading, m.heading), -12.5, 1e-3);
     CHECK_NEAR(g.roll, m.roll, 1e-3);
     CHECK_NEAR(g.pitch, m.pitch, 1e-3);
@@ -395,5 +403,5 @@ int main(void) {
     TestMagnetometerNeverTilts();
     TestBadSamples();
     TestDeclination();
-    return LabanTestFinish("test_ahrs");
+    return LabanTestFinish("test_filter");
 }

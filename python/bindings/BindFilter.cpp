@@ -1,10 +1,10 @@
-// Laban's orientation estimator (LabanAhrs.h) as a Python class over numpy arrays, and its
-// offline form (LabanSmooth.h) as a batch function.
+// The "laban" estimator (LabanFilter.h) as a Python class over numpy arrays, and its
+// offline form, "smooth" (LabanSmoothFilter.h), as a batch function.
 #include "Bindings.h"
 
 extern "C" {
-#include "LabanAhrs.h"
-#include "LabanSmooth.h"
+#include "LabanFilter.h"
+#include "LabanSmoothFilter.h"
 }
 
 namespace laban_bindings {
@@ -15,33 +15,34 @@ namespace {
 using SettingsDict = nb::typed<nb::dict, nb::str, float>;
 
 // The Python name and the field of every setting (one table for both directions).
-std::vector<std::pair<const char *, float *>> Fields(LabanAhrsSettings &s) {
+std::vector<std::pair<const char *, float *>> Fields(LabanFilterSettings &s) {
     return {
         {"accel_time_constant", &s.accelTimeConstant},
-        {"accel_rejection", &s.accelRejection},
-        {"rejection_rate", &s.rejectionRate},
         {"mag_time_constant", &s.magTimeConstant},
-        {"bias_time_constant", &s.biasTimeConstant},
+        {"rest_mag_time_constant", &s.restMagTimeConstant},
+        {"heading_error_limit", &s.headingErrorLimit},
+        {"mag_tolerance", &s.magTolerance},
+        {"first_field_time", &s.firstFieldTime},
+        {"new_field_time", &s.newFieldTime},
+        {"field_proof_turn", &s.fieldProofTurn},
         {"bias_uncertainty", &s.biasUncertainty},
         {"bias_instability", &s.biasInstability},
+        {"bias_measurement_noise", &s.biasMeasurementNoise},
+        {"bias_innovation_limit", &s.biasInnovationLimit},
+        {"bias_push_scale", &s.biasPushScale},
         {"rest_bias_time_constant", &s.restBiasTimeConstant},
-        {"rest_mag_time_constant", &s.restMagTimeConstant},
-        {"mag_norm_tolerance", &s.magNormTolerance},
-        {"mag_dip_tolerance", &s.magDipTolerance},
-        {"new_field_time", &s.newFieldTime},
-        {"heading_rejection", &s.headingRejection},
-        {"recovery_time", &s.recoveryTime},
+        {"correction_interval", &s.correctionInterval},
         {"declination", &s.declination},
-        {"rest_gyro_threshold", &s.stillness.gyroThreshold},
-        {"rest_accel_threshold", &s.stillness.accelThreshold},
-        {"rest_maximum_tilt", &s.stillness.maximumTilt},
-        {"rest_time_constant", &s.stillness.timeConstant},
-        {"rest_minimum_duration", &s.stillness.minimumDuration},
-        {"rest_maximum_rate_change", &s.stillness.maximumRateChange},
+        {"rest_gyro_threshold", &s.rest.gyroThreshold},
+        {"rest_accel_threshold", &s.rest.accelThreshold},
+        {"rest_maximum_tilt", &s.rest.maximumTilt},
+        {"rest_time_constant", &s.rest.timeConstant},
+        {"rest_minimum_duration", &s.rest.minimumDuration},
+        {"rest_maximum_rate_change", &s.rest.maximumRateChange},
     };
 }
 
-std::vector<std::pair<const char *, float *>> Fields(LabanSmoothSettings &s) {
+std::vector<std::pair<const char *, float *>> Fields(LabanSmoothFilterSettings &s) {
     std::vector<std::pair<const char *, float *>> fields = Fields(s.estimator);
     fields.emplace_back("heading_time_constant", &s.headingTimeConstant);
     fields.emplace_back("scatter_time_constant", &s.scatterTimeConstant);
@@ -83,60 +84,61 @@ SettingsDict SettingsTo(Settings settings) {
 
 }  // namespace
 
-void BindAhrs(nb::module_ &module) {
-    module.def("ahrs_default_settings", []() { return SettingsTo(LabanAhrsDefaultSettings); });
-    module.def("smooth_default_settings", []() { return SettingsTo(LabanSmoothDefaultSettings); });
+void BindFilter(nb::module_ &module) {
+    module.def("laban_filter_default_settings", []() { return SettingsTo(LabanFilterDefaultSettings); });
+    module.def("smooth_filter_default_settings", []() { return SettingsTo(LabanSmoothFilterDefaultSettings); });
     module.def(
-        "smooth_run",
+        "smooth_filter_run",
         [](const SettingsDict &settings, FloatRows3In gyroscope, FloatRows3In accelerometer,
            std::optional<FloatRows3In> magnetometer, FloatIn dt, FloatRows4Out quaternions) {
-            const LabanSmoothSettings s = SettingsFrom(settings, LabanSmoothDefaultSettings);
+            const LabanSmoothFilterSettings s = SettingsFrom(settings, LabanSmoothFilterDefaultSettings);
             const SensorRows rows = CheckSensorRows(gyroscope, accelerometer, magnetometer, dt, quaternions);
-            std::vector<float> workspace(LabanSmoothWorkspaceSize(rows.count));
+            std::vector<float> workspace(LabanSmoothFilterWorkspaceSize(rows.count));
             nb::gil_scoped_release release;
-            LabanSmoothRun(&s, rows.gyroscope, rows.accelerometer, rows.magnetometer, rows.dt, rows.dtStride,
-                           rows.count, quaternions.data(), workspace.data());
+            LabanSmoothFilterRun(&s, rows.gyroscope, rows.accelerometer, rows.magnetometer, rows.dt, rows.dtStride,
+                                 rows.count, quaternions.data(), workspace.data());
         },
         nb::arg("settings"), nb::arg("gyroscope"), nb::arg("accelerometer"), nb::arg("magnetometer").none(),
         nb::arg("dt"), nb::arg("quaternions").noconvert(),
-        "The offline estimator over a whole recording (arrays as Ahrs.run); writes body->NWU quaternions.");
-    nb::class_<LabanAhrs>(module, "Ahrs")
+        "The offline estimator over a whole recording (arrays as LabanFilter.run); writes body->NWU quaternions.");
+    nb::class_<LabanFilter>(module, "LabanFilter")
         .def(
             "__init__",
-            [](LabanAhrs *self, const SettingsDict &settings) {
-                const LabanAhrsSettings s = SettingsFrom(settings, LabanAhrsDefaultSettings);
-                LabanAhrsInitialise(self, &s);
+            [](LabanFilter *self, const SettingsDict &settings) {
+                const LabanFilterSettings s = SettingsFrom(settings, LabanFilterDefaultSettings);
+                LabanFilterInitialise(self, &s);
             },
             nb::arg("settings"))
-        .def("copy", [](const LabanAhrs &self) { return LabanAhrs(self); })
-        .def("settings", [](const LabanAhrs &self) { return SettingsTo(self.settings); })
+        .def("copy", [](const LabanFilter &self) { return LabanFilter(self); })
+        .def("settings", [](const LabanFilter &self) { return SettingsTo(self.settings); })
         .def(
             "run",
-            [](LabanAhrs &self, FloatRows3In gyroscope, FloatRows3In accelerometer,
+            [](LabanFilter &self, FloatRows3In gyroscope, FloatRows3In accelerometer,
                std::optional<FloatRows3In> magnetometer, FloatIn dt, FloatRows4Out quaternions) {
                 const SensorRows rows = CheckSensorRows(gyroscope, accelerometer, magnetometer, dt, quaternions);
                 nb::gil_scoped_release release;
-                LabanAhrsRun(&self, rows.gyroscope, rows.accelerometer, rows.magnetometer, rows.dt, rows.dtStride,
-                             rows.count, quaternions.data());
+                LabanFilterRun(&self, rows.gyroscope, rows.accelerometer, rows.magnetometer, rows.dt, rows.dtStride,
+                               rows.count, quaternions.data());
             },
             nb::arg("gyroscope"), nb::arg("accelerometer"), nb::arg("magnetometer").none(), nb::arg("dt"),
             nb::arg("quaternions").noconvert(),
             "Batch over rows of gyroscope rad/s, accelerometer m/s², magnetometer µT (NaN rows: no sample; None: "
             "no magnetometer), body frame; dt s (one value or one per row); writes body->NWU quaternions.")
         .def("quaternion",
-             [](const LabanAhrs &self) {
-                 const LabanQuaternion q = LabanAhrsGetQuaternion(&self);
+             [](const LabanFilter &self) {
+                 const LabanQuaternion q = LabanFilterGetQuaternion(&self);
                  return std::make_tuple(q.w, q.x, q.y, q.z);
              })
         .def(
             "diagnostics",
-            [](const LabanAhrs &self) {
-                const LabanAhrsDiagnostics d = LabanAhrsGetDiagnostics(&self);
-                return std::make_tuple(d.initialised, d.still, d.magDisturbed, d.magNormReference, d.magDipReference,
-                                       std::make_tuple(d.bias.x, d.bias.y, d.bias.z));
+            [](const LabanFilter &self) {
+                const LabanFilterDiagnostics d = LabanFilterGetDiagnostics(&self);
+                return std::make_tuple(d.initialised, d.still, d.magDisturbed, d.fieldProven, d.magNormReference,
+                                       d.magDipReference, std::make_tuple(d.bias.x, d.bias.y, d.bias.z),
+                                       d.biasUncertainty);
             },
-            "(initialised, still, magnetometer disturbed, field reference µT, dip reference degrees, "
-            "gyro bias rad/s body frame)");
+            "(initialised, still, magnetometer disturbed, field proven, field reference µT, dip reference degrees, "
+            "gyro bias rad/s body frame, bias uncertainty °/s)");
 }
 
 }  // namespace laban_bindings

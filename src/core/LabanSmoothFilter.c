@@ -1,22 +1,22 @@
 /**
- * @file LabanSmooth.c
+ * @file LabanSmoothFilter.c
  * @brief Zero-phase corrections of Laban's estimator over a whole recording, with the
  *        gyroscope's scale and bias and the magnetometer's latency estimated from it.
  *
  * Workspace per sample k (WORK floats at workspace[WORK·k]):
  *   [0..2] the accelerometer in I, then its smoothed value; later the forward
  *          heading window's sums [0] (cos) and [1] (sin);
- *   [3]    the causal pass's weight of the magnetometer sample (0: none or
- *          disturbed, below 1: its heading disagreed); then the weighted cosine of
- *          its heading error in the level frame (0 if none);
+ *   [3]    1 where the causal pass used the magnetometer sample (0: none or
+ *          disturbed); then the weighted cosine of its heading error in the level
+ *          frame (0 if none);
  *   [4]    the weighted sine;
  *   [5]    the heading correction of sample k, rad;
- *   [6]    the causal pass's push weight (the share of the tilt gain it kept), then
+ *   [6]    1 (each sample's share of the level filter's gain), then
  *          the inverse variance of the heading error, 1/rad² (0: no usable sample).
  * The quaternion output holds the strapdown orientation, then the levelled one,
  * then the result.
  */
-#include "LabanSmooth.h"
+#include "LabanSmoothFilter.h"
 
 #include "LabanLevel.h"
 #include "LabanQuaternion.h"
@@ -25,7 +25,7 @@
 /** Unknowns of the self-calibration: gyro scale, gyro bias x, y, z, magnetometer latency. */
 #define UNKNOWNS 5
 
-size_t LabanSmoothWorkspaceSize(const size_t count) { return WORK * count; }
+size_t LabanSmoothFilterWorkspaceSize(const size_t count) { return WORK * count; }
 
 /** Residual sensor errors: ω_read = (1 + scale) ω + bias; m_read = m + latency (ω × m). */
 typedef struct {
@@ -66,34 +66,44 @@ static LabanVector3 FieldAt(const float *const magnetometer, const float *const 
 
 /* Step 1: the causal estimator on the corrected readings; keeps its strapdown
  * orientation, the accelerometer in I and which magnetometer samples it accepted. */
-static void Forward(const LabanAhrsSettings *const settings, const Errors *const errors,
-                    const float *const gyroscope, const float *const accelerometer, const float *const magnetometer,
-                    const float *const dt, const size_t dtStride, const size_t count, float *const quaternions,
-                    float *const work) {
-    LabanAhrs ahrs;
-    LabanAhrsInitialise(&ahrs, settings);
+static LabanVector3 Forward(const LabanFilterSettings *const settings, const Errors *const errors,
+                            const float *const gyroscope, const float *const accelerometer,
+                            const float *const magnetometer, const float *const dt, const size_t dtStride,
+                            const size_t count, float *const quaternions, float *const work) {
+    LabanVector3 biasSum = LabanVector3Make(0.0f, 0.0f, 0.0f);
+    float biasCount = 0.0f;
+    LabanFilter filter;
+    LabanFilterInitialise(&filter, settings);
     const LabanVector3 none = LabanVector3Make(NAN, NAN, NAN);
     for (size_t k = 0; k < count; k++) {
         const LabanVector3 accel = LabanVector3FromRow(accelerometer, k);
         const LabanVector3 field = magnetometer != NULL ? FieldAt(magnetometer, gyroscope, k, errors) : none;
-        LabanAhrsUpdate(&ahrs, CorrectGyro(errors, LabanVector3FromRow(gyroscope, k)), accel, field, dt[k * dtStride]);
-        QuaternionToRow(quaternions, k, ahrs.strapdown);
+        const LabanVector3 gyro = CorrectGyro(errors, LabanVector3FromRow(gyroscope, k));
+        LabanFilterUpdate(&filter, &gyro, &accel, &field, dt[k * dtStride]);
+        const LabanQuaternion strapdown = LabanFilterGetStrapdown(&filter);
+        const bool initialised = LabanFilterGetDiagnostics(&filter).initialised;
+        QuaternionToRow(quaternions, k, strapdown);
         float *const w = &work[WORK * k];
         const LabanVector3 inertial =
-            ahrs.initialised && LabanVector3IsFinite(accel) ? LabanQuaternionRotate(ahrs.strapdown, accel) : none;
+            initialised && LabanVector3IsFinite(accel) ? LabanQuaternionRotate(strapdown, accel) : none;
         LabanVector3ToRow(w, 0, inertial);
         const bool hasField = LabanVector3IsFinite(field) && LabanVector3Dot(field, field) > 0.0f;
-        w[3] = hasField && ahrs.initialised && !ahrs.magDisturbed ? ahrs.fieldWeight : 0.0f;
+        w[3] = hasField && initialised && LabanFilterFieldUsed(&filter) ? 1.0f : 0.0f;
         w[4] = 0.0f;
         w[5] = 0.0f;
-        w[6] = ahrs.pushWeight;
+        w[6] = 1.0f;
+        if (2 * k >= count) {
+            biasSum = LabanVector3Add(biasSum, LabanFilterGetDiagnostics(&filter).bias);
+            biasCount += 1.0f;
+        }
     }
+    return biasCount > 0.0f ? LabanVector3Scale(biasSum, 1.0f / biasCount) : biasSum;
 }
 
 /* Step 2: one low-pass stage forward and one backward over the accelerometer in I,
  * each sample's gain scaled by the causal pass's push weight (rows without a reading
  * hold the filter), then each sample levelled. */
-static void Level(const LabanSmoothSettings *const settings, const float *const dt, const size_t dtStride,
+static void Level(const LabanSmoothFilterSettings *const settings, const float *const dt, const size_t dtStride,
                   const size_t count, float *const quaternions, float *const work) {
     const float stageRate = 2.0f / settings->levelTimeConstant; /* each stage: levelTimeConstant/2 */
     LabanVector3 stage = LabanVector3Make(0.0f, 0.0f, 0.0f);
@@ -102,7 +112,7 @@ static void Level(const LabanSmoothSettings *const settings, const float *const 
         float *const w = &work[WORK * k];
         const LabanVector3 input = LabanVector3FromRow(w, 0);
         if (LabanVector3IsFinite(input)) {
-            const float gain = LabanLevelGain(dt[k * dtStride], stageRate, seen) * w[6];
+            const float gain = LabanLevelGain(dt[k * dtStride], stageRate, seen, NULL) * w[6];
             stage = LabanVector3Add(stage, LabanVector3Scale(LabanVector3Subtract(input, stage), gain));
             seen += 1.0f;
         }
@@ -113,7 +123,7 @@ static void Level(const LabanSmoothSettings *const settings, const float *const 
         const size_t k = count - 1 - step;
         float *const w = &work[WORK * k];
         const float back = k + 1 < count ? dt[(k + 1) * dtStride] : dt[k * dtStride];
-        const float gain = LabanLevelGain(back, stageRate, seen) * w[6];
+        const float gain = LabanLevelGain(back, stageRate, seen, NULL) * w[6];
         stage = LabanVector3Add(stage, LabanVector3Scale(LabanVector3Subtract(LabanVector3FromRow(w, 0), stage), gain));
         seen += 1.0f;
         const LabanQuaternion level = LabanLevelUpright(stage, NULL);
@@ -140,7 +150,7 @@ static float Wrap(const float a) {
  * window (a first-order filter forward and one backward, each sample counted once: a
  * circular mean, no unwrapping). Writes each sample's correction to w[5] and its
  * weight to w[6]; the quaternions stay levelled. */
-static void Head(const LabanSmoothSettings *const settings, const Errors *const errors,
+static void Head(const LabanSmoothFilterSettings *const settings, const Errors *const errors,
                  const float *const magnetometer, const float *const gyroscope, const float *const dt,
                  const size_t dtStride, const size_t count, const float *const quaternions, float *const work) {
     const float tau = settings->headingTimeConstant;
@@ -165,7 +175,7 @@ static void Head(const LabanSmoothSettings *const settings, const Errors *const 
             const float horizontal = sqrtf(field.x * field.x + field.y * field.y);
             if (horizontal > 1e-3f * LabanVector3Norm(field)) {
                 const LabanVector3 unit = LabanVector3Make(field.x / horizontal, field.y / horizontal, 0.0f);
-                const float gain = LabanLevelGain(dt[k * dtStride], scatterRate, seen);
+                const float gain = LabanLevelGain(dt[k * dtStride], scatterRate, seen, NULL);
                 const LabanVector3 deviation = LabanVector3Subtract(unit, mean);
                 scatter += gain * (LabanVector3Dot(deviation, deviation) - scatter);
                 mean = LabanVector3Add(mean, LabanVector3Scale(deviation, gain));
@@ -216,7 +226,7 @@ typedef struct {
     float weight;
 } Sums;
 
-static void Accumulate(const LabanSmoothSettings *const settings, const float *const gyroscope,
+static void Accumulate(const LabanSmoothFilterSettings *const settings, const float *const gyroscope,
                        const float *const magnetometer, const float *const dt, const size_t dtStride,
                        const size_t count, const float *const quaternions, const float *const work, const int pass,
                        Sums *const sums) {
@@ -283,13 +293,12 @@ static void Accumulate(const LabanSmoothSettings *const settings, const float *c
 /* Step 4: the residual errors by weighted least squares with Gaussian priors (zero
  * mean; an unknown whose prior is 0 is held at 0). Returns false if nothing could be
  * estimated. */
-static bool Calibrate(const LabanSmoothSettings *const settings, const float *const gyroscope,
+static bool Calibrate(const LabanSmoothFilterSettings *const settings, const float *const gyroscope,
                       const float *const magnetometer, const float *const dt, const size_t dtStride,
                       const size_t count, const float *const quaternions, const float *const work,
                       Errors *const errors) {
-    const float prior[UNKNOWNS] = {settings->gyroScaleUncertainty, settings->gyroBiasUncertainty,
-                                   settings->gyroBiasUncertainty, settings->gyroBiasUncertainty,
-                                   settings->magLatencyUncertainty};
+    const float bias = LabanRadiansFromDegrees(settings->gyroBiasUncertainty);
+    const float prior[UNKNOWNS] = {settings->gyroScaleUncertainty, bias, bias, bias, settings->magLatencyUncertainty};
     int index[UNKNOWNS];
     int n = 0;
     for (int i = 0; i < UNKNOWNS; i++) {
@@ -336,15 +345,16 @@ static bool Calibrate(const LabanSmoothSettings *const settings, const float *co
     for (int i = 0; i < UNKNOWNS; i++) {
         if (!isfinite(x[i])) return false;
     }
-    errors->scale = x[0];
-    errors->bias = LabanVector3Make(x[1], x[2], x[3]);
-    errors->latency = x[4];
+    /* The residuals were those of readings already corrected by *errors: add. */
+    errors->scale += x[0];
+    errors->bias = LabanVector3Add(errors->bias, LabanVector3Make(x[1], x[2], x[3]));
+    errors->latency += x[4];
     return true;
 }
 
 /* Step 5's last part: each sample turned by its heading correction (if any) and by
  * the declination. */
-static void Turn(const LabanSmoothSettings *const settings, const size_t count, float *const quaternions,
+static void Turn(const LabanSmoothFilterSettings *const settings, const size_t count, float *const quaternions,
                  const float *const work, const bool corrected) {
     const LabanQuaternion declination = LabanLevelTurn(-LabanRadiansFromDegrees(settings->estimator.declination));
     for (size_t k = 0; k < count; k++) {
@@ -356,28 +366,35 @@ static void Turn(const LabanSmoothSettings *const settings, const size_t count, 
     }
 }
 
-const LabanSmoothSettings LabanSmoothDefaultSettings = {
-    .estimator = LABAN_AHRS_DEFAULTS,
+const LabanSmoothFilterSettings LabanSmoothFilterDefaultSettings = {
+    .estimator = LABAN_FILTER_DEFAULTS,
     .headingTimeConstant = 40.0f,
     .scatterTimeConstant = 3.0f,
     .headingFloor = 3.0f,
     .levelTimeConstant = 6.0f,
     .gyroScaleUncertainty = 0.02f,
-    .gyroBiasUncertainty = 0.001f,
+    .gyroBiasUncertainty = 0.06f,
     .magLatencyUncertainty = 0.02f,
     .residualCorrelationTime = 3.0f,
     .rateErrorTime = 0.01f,
 };
 
-void LabanSmoothRun(const LabanSmoothSettings *const settings, const float *const gyroscope,
+void LabanSmoothFilterRun(const LabanSmoothFilterSettings *const settings, const float *const gyroscope,
                     const float *const accelerometer, const float *const magnetometer, const float *const dt,
                     const size_t dtStride, const size_t count, float *const quaternions, float *const workspace) {
     if (count == 0) {
         return;
     }
     Errors errors = {0.0f, {0.0f, 0.0f, 0.0f}, 0.0f};
-    Forward(&settings->estimator, &errors, gyroscope, accelerometer, magnetometer, dt, dtStride, count, quaternions,
-            workspace);
+    /* The causal pass learns the bias as it goes; offline, the bias it had learned over
+     * the recording's second half is taken as constant, and the passes after run with
+     * it and without learning it in motion (the strapdown frame then drifts only with
+     * what is left, which step 4 estimates as constant too). */
+    errors.bias = Forward(&settings->estimator, &errors, gyroscope, accelerometer, magnetometer, dt, dtStride, count,
+                          quaternions, workspace);
+    LabanFilterSettings fixed = settings->estimator;
+    fixed.biasMeasurementNoise = (float)INFINITY;
+    (void)Forward(&fixed, &errors, gyroscope, accelerometer, magnetometer, dt, dtStride, count, quaternions, workspace);
     Level(settings, dt, dtStride, count, quaternions, workspace);
     if (magnetometer == NULL) {
         Turn(settings, count, quaternions, workspace, false);
@@ -385,8 +402,8 @@ void LabanSmoothRun(const LabanSmoothSettings *const settings, const float *cons
     }
     Head(settings, &errors, magnetometer, gyroscope, dt, dtStride, count, quaternions, workspace);
     if (Calibrate(settings, gyroscope, magnetometer, dt, dtStride, count, quaternions, workspace, &errors)) {
-        Forward(&settings->estimator, &errors, gyroscope, accelerometer, magnetometer, dt, dtStride, count,
-                quaternions, workspace);
+        (void)Forward(&fixed, &errors, gyroscope, accelerometer, magnetometer, dt, dtStride, count, quaternions,
+                      workspace);
         Level(settings, dt, dtStride, count, quaternions, workspace);
         Head(settings, &errors, magnetometer, gyroscope, dt, dtStride, count, quaternions, workspace);
     }

@@ -7,23 +7,25 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import _arrays, _core
+from . import _arrays, _core
 
 FloatArray = NDArray[np.float64]
 
-_DEFAULTS = _core.stillness_default_settings()
+#: The core's defaults, as the decimals they were written as (float32 → 7 digits).
+_DEFAULTS = tuple(float(f"{value:.7g}") for value in _core.stillness_default_settings())
 
 
 @dataclass(frozen=True)
 class StillnessSettings:
-    """Thresholds of LabanStillness (see src/core/LabanStillness.h)."""
+    """Rest detection (LabanStillness, src/core/LabanStillness.h): the calibration's still
+    periods and the ``laban`` estimator's rests. User units, defaults from the core."""
 
-    gyro_threshold: float = float(_DEFAULTS[0])  #: rad/s, deviation from the moving mean
-    accel_threshold: float = float(_DEFAULTS[1])  #: m/s², deviation from the moving mean
-    maximum_tilt: float = float(_DEFAULTS[2])  #: rad, drift of the gravity direction
-    time_constant: float = float(_DEFAULTS[3])  #: s
-    minimum_duration: float = float(_DEFAULTS[4])  #: s
-    maximum_rate_change: float = float(_DEFAULTS[5])  #: rad/s, drift of the gyroscope's mean
+    gyro_threshold: float = float(_DEFAULTS[0])  #: °/s, RMS deviation from the moving mean
+    accel_threshold: float = float(_DEFAULTS[1])  #: m/s², RMS deviation from the moving mean
+    maximum_tilt: float = float(_DEFAULTS[2])  #: degrees, drift of the gravity direction
+    time_constant: float = float(_DEFAULTS[3])  #: s, of the moving means
+    minimum_duration: float = float(_DEFAULTS[4])  #: s quiet before the sensor counts as still
+    maximum_rate_change: float = float(_DEFAULTS[5])  #: °/s, drift of the gyroscope's mean
 
 
 def still_mask(

@@ -1,17 +1,17 @@
 /**
- * @file LabanSmooth.h
- * @brief The offline estimator ("smooth"): Laban's estimator with its corrections
+ * @file LabanSmoothFilter.h
+ * @brief The offline estimator ("smooth"): the laban filter with its corrections
  *        made zero-phase over a whole recording, and the sensors' residual errors
  *        that the recording itself reveals calibrated out.
  *
- * The causal estimator (LabanAhrs) lags: its inclination and heading corrections
+ * The causal estimator (LabanFilter) lags: its inclination and heading corrections
  * are low-pass filters of what the accelerometer and the magnetometer say about
  * the gyroscope's drift, and a causal low-pass filter follows a drift late by its
  * time constant. Offline, the same filters can run forward and backward in time
  * (a symmetric, zero-phase kernel), and the whole recording can be used to measure
  * what makes the strapdown frame drift in the first place:
  *
- *  1. forward: LabanAhrs runs over the recording; its strapdown orientation (the
+ *  1. forward: LabanFilter runs over the recording; its strapdown orientation (the
  *     gyroscope integrated with its bias estimate, body -> an inertial frame I) is
  *     kept, and so is its verdict on each magnetometer sample (disturbed or not);
  *  2. level: the accelerometer turned into I is low-pass filtered by one
@@ -39,30 +39,30 @@
  *     m' = m - L (ω × m), and the heading is turned by the new correction and by
  *     the declination.
  *
- * The magnetometer still corrects heading only. Units and frames as LabanAhrs.h;
+ * The magnetometer still corrects heading only. Units and frames as LabanFilter.h;
  * output body -> NWU. Cost: O(count), 9 passes over the recording. No allocation:
- * the caller passes a workspace of LabanSmoothWorkspaceSize(count) floats.
+ * the caller passes a workspace of LabanSmoothFilterWorkspaceSize(count) floats.
  */
-#ifndef LABAN_SMOOTH_H
-#define LABAN_SMOOTH_H
+#ifndef LABAN_SMOOTH_FILTER_H
+#define LABAN_SMOOTH_FILTER_H
 
 #include <stddef.h>
 
-#include "LabanAhrs.h"
+#include "LabanFilter.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/** Smoother settings; LabanSmoothDefaultSettings holds the documented defaults. */
+/** Smoother settings; LabanSmoothFilterDefaultSettings holds the documented defaults. */
 typedef struct {
-    /** The causal pass's settings. Default: LabanAhrsDefaultSettings. */
-    LabanAhrsSettings estimator;
+    /** The causal pass's settings. Default: LABAN_FILTER_DEFAULTS. */
+    LabanFilterSettings estimator;
     /**
      * Time constant of each side of the heading window, s. A two-sided window follows a
      * drift without lag, and once the gyroscope is self-calibrated (step 4) what is left
      * to follow is slow, so it can average over longer than the causal filter's
-     * magTimeConstant (20 s). Default: 40 s. (BROAD: 20 s -> 1.56, 80 s -> 1.58.)
+     * magTimeConstant. Default: 40 s.
      */
     float headingTimeConstant;
     /**
@@ -89,7 +89,7 @@ typedef struct {
      * is that of the causal filter with the same constant, without the lag. A push of
      * Δv tilts the level frame by about Δv/(g·τ), a gyro error ε by about ε·τ; after
      * step 4 ε is smaller than the causal pass's, so τ is longer than its
-     * accelTimeConstant (3 s). Default: 6 s. (BROAD: 3 s -> 1.58, 12 s -> 1.61.)
+     * accelTimeConstant. Default: 6 s.
      */
     float levelTimeConstant;
     /**
@@ -100,10 +100,10 @@ typedef struct {
      */
     float gyroScaleUncertainty;
     /**
-     * Prior standard deviation of the gyro bias left after the causal pass, rad/s; 0
+     * Prior standard deviation of the gyro bias left after the causal pass, °/s; 0
      * leaves it alone. The causal pass learns the bias at rest to about 0.01 °/s and in
      * motion within minutes; what is left is of the order of the bias instability over a
-     * recording. Default: 0.001 rad/s (0.057 °/s).
+     * recording. Default: 0.06 °/s.
      */
     float gyroBiasUncertainty;
     /**
@@ -127,23 +127,23 @@ typedef struct {
      * 0.6° at 1 rad/s. Default: 0.01 s.
      */
     float rateErrorTime;
-} LabanSmoothSettings;
+} LabanSmoothFilterSettings;
 
 /** Documented defaults (see each field). */
-extern const LabanSmoothSettings LabanSmoothDefaultSettings;
+extern const LabanSmoothFilterSettings LabanSmoothFilterDefaultSettings;
 
-/** Floats of workspace LabanSmoothRun needs for `count` samples (7 per sample). */
-size_t LabanSmoothWorkspaceSize(size_t count);
+/** Floats of workspace LabanSmoothFilterRun needs for `count` samples (7 per sample). */
+size_t LabanSmoothFilterWorkspaceSize(size_t count);
 
 /**
  * Smooths a whole recording: rows of count×3 gyroscope (rad/s), accelerometer
  * (m/s²) and magnetometer (µT, NaN rows without a sample; NULL for none), body
  * frame; dt[k·dtStride] the time in s from sample k-1 to sample k (a stride of 0
  * repeats one dt). Writes quaternions count×4 (body -> NWU, w x y z). `workspace`
- * holds LabanSmoothWorkspaceSize(count) floats; its content on return is unspecified.
+ * holds LabanSmoothFilterWorkspaceSize(count) floats; its content on return is unspecified.
  * Without a magnetometer there is no heading correction and no self-calibration.
  */
-void LabanSmoothRun(const LabanSmoothSettings *settings, const float *gyroscope, const float *accelerometer,
+void LabanSmoothFilterRun(const LabanSmoothFilterSettings *settings, const float *gyroscope, const float *accelerometer,
                     const float *magnetometer, const float *dt, size_t dtStride, size_t count, float *quaternions,
                     float *workspace);
 

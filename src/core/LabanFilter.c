@@ -1,0 +1,461 @@
+/**
+ * @file LabanFilter.c
+ * @brief The "laban" estimator: strapdown every sample, corrections every block.
+ *
+ * Each sample (the fast path): the strapdown step, the block's sums, and a field's
+ * body-frame sum. At the block's end the corrections run in two halves on two samples,
+ * so that no sample carries both: the inclination and the rest detection when the
+ * block closes, the heading and the bias on the next sample. The arithmetic goes
+ * through LabanVector's loops (flash counts on the ATmega328P); the stages are marked
+ * for the simavr bench (LabanConfig.h). docs/estimators.md gives the cycles per stage.
+ */
+#include "LabanFilter.h"
+
+#include <string.h>
+
+#include "LabanConfig.h"
+#include "LabanLevel.h"
+#include "LabanVector.h"
+
+const LabanFilterSettings LabanFilterDefaultSettings = LABAN_FILTER_DEFAULTS;
+
+/** Averaging of the rotation rate for judging how far the body turned, s. */
+#define RATE_TIME_CONSTANT 0.25f
+/** Time constant with which the field reference follows an undisturbed field, s. */
+#define REFERENCE_TIME_CONSTANT 30.0f
+/** Time the heading averages fields before their error is limited and they feed the bias, s. */
+#define HEADING_WARM_UP 1.0f
+/** Smoothing of the field's magnitude and dip before they are judged, s. */
+#define INDICATOR_TIME_CONSTANT 0.3f
+/** Smallest bias uncertainty a rest gives, rad/s (0.02 °/s: the rest's averaging of the MPU6050's noise). */
+#define REST_BIAS_UNCERTAINTY (0.02f * LABAN_RADIANS_PER_DEGREE)
+/** The gyroscope's noise per sample, rad/s (0.1 °/s: the MPU6050 at its 188 Hz bandwidth). */
+#define REST_GYRO_NOISE (0.1f * LABAN_RADIANS_PER_DEGREE)
+
+static float Reciprocal(const float x) { return x > 0.0f ? 1.0f / x : (float)INFINITY; }
+
+static float Clamp(const float x, const float limit) { return x > limit ? limit : (x < -limit ? -limit : x); }
+
+static float Minimum(const float a, const float b) { return a < b ? a : b; }
+
+void LabanFilterSetSettings(LabanFilter *const filter, const LabanFilterSettings *const settings) {
+    const LabanFilterSettings *const s = settings != NULL ? settings : &LabanFilterDefaultSettings;
+    LabanFilterCoefficients *const c = &filter->coefficients;
+    filter->settings = *s;
+    c->accelStageRate = 2.0f * Reciprocal(s->accelTimeConstant);
+    c->magRate = Reciprocal(s->magTimeConstant);
+    c->restMagRate = Reciprocal(s->restMagTimeConstant);
+    c->headingLimit = LabanRadiansFromDegrees(s->headingErrorLimit);
+    c->tolerance2 = 0.01f * s->magTolerance;
+    c->tolerance2 *= c->tolerance2;
+    c->proofTurn = LabanRadiansFromDegrees(s->fieldProofTurn);
+    c->biasVariance0 = LabanRadiansFromDegrees(s->biasUncertainty);
+    c->biasVariance0 *= c->biasVariance0;
+    c->biasWalk2 = LabanRadiansFromDegrees(s->biasInstability);
+    c->biasWalk2 *= c->biasWalk2;
+    c->biasNoise2 = LabanRadiansFromDegrees(s->biasMeasurementNoise);
+    c->biasNoise2 *= c->biasNoise2;
+    c->biasLimit = LabanRadiansFromDegrees(s->biasInnovationLimit);
+    c->inversePush2 = Reciprocal(s->biasPushScale * s->biasPushScale);
+    c->restBiasRate = Reciprocal(s->restBiasTimeConstant);
+    LabanLevelTurnTo(c->declinationTurn, -LabanRadiansFromDegrees(s->declination));
+    LabanStillnessSetSettings(&filter->rest, &s->rest);
+}
+
+void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings *const settings) {
+    memset(filter, 0, sizeof *filter);
+    filter->strapdown[0] = 1.0f;
+    filter->inclination[0] = 1.0f;
+    filter->heading[0] = 1.0f;
+    LabanFilterSetSettings(filter, settings);
+    LabanStillnessInitialise(&filter->rest, &filter->settings.rest);
+    filter->biasVariance = filter->coefficients.biasVariance0;
+}
+
+/* A vector summed over the block, read `lag` s before its end (the mean time of its
+ * samples), turned into I. While the body turned by φ = ω·lag since then; turned back
+ * by φ (to second order: v - φ × v + φ × (φ × v) / 2, a direction error of φ³/6: 1e-4
+ * rad at 200°/s over 40 ms) it belongs with the strapdown orientation at the end. */
+static void IntoInertial(const LabanFilter *const filter, float *const out, const float *const sum,
+                         const float inverseCount, const float *const rate, const float lag) {
+    float mean[3] = {0.0f, 0.0f, 0.0f};
+    float turn[3] = {0.0f, 0.0f, 0.0f};
+    float first[3];
+    float second[3];
+    LabanVectorAxpy(mean, inverseCount, sum, 3);
+    LabanVectorAxpy(turn, lag, rate, 3);
+    LabanVectorCross(first, turn, mean);
+    LabanVectorCross(second, turn, first);
+    LabanVectorAxpy(mean, -1.0f, first, 3);
+    LabanVectorAxpy(mean, 0.5f, second, 3);
+    LabanVectorRotate(out, filter->strapdown, mean, false);
+}
+
+/* The first reading: the strapdown frame starts level (its roll and pitch), and the
+ * heading from the first reading's field (nullable; else 0 until the first field). */
+static void Start(LabanFilter *const filter, const float *const accelerometer, const float *const field) {
+    if (!LabanLevelUprightTo(filter->strapdown, accelerometer, NULL)) {
+        filter->strapdown[0] = 1.0f; /* a zero or downward reading: wait for another */
+        return;
+    }
+    if (field != NULL) {
+        float level[3];
+        LabanVectorRotate(level, filter->strapdown, field, false);
+        LabanLevelTurnTo(filter->heading, -LabanLevelAtan2(level[1], level[0]));
+    }
+    LabanVectorRotate(filter->accelStage[0], filter->strapdown, accelerometer, false);
+    memcpy(filter->accelStage[1], filter->accelStage[0], sizeof filter->accelStage[1]);
+    filter->accelCount = 1.0f;
+    filter->initialised = true;
+}
+
+/* Inclination: gravity in I low-passed by two stages; writes the correction's change
+ * (a rotation vector in I, rad) once the start-up is over, else zero. */
+static void CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
+                               float *const drift) {
+    /* drift: float[2], the change's (x, y); its z is 0. At start-up the blocks are
+     * averaged by their samples (a block of n weighs n), as single readings would be. */
+    const float rate = filter->coefficients.accelStageRate;
+    const float samples = filter->block.count;
+    bool startUp;
+    const float k = LabanLevelGain(dt, rate, filter->accelCount / samples, &startUp);
+    LabanVectorBlend(filter->accelStage[0], accel, k, 3);
+    /* At start-up the first stage is the average of all blocks so far; a second average
+     * of those averages would keep the first readings' weight for longer. */
+    LabanVectorBlend(filter->accelStage[1], filter->accelStage[0], startUp ? 1.0f : k, 3);
+    filter->accelCount += samples;
+    float correction[2] = {filter->correction[0], filter->correction[1]};
+    (void)LabanLevelUprightTo(filter->inclination, filter->accelStage[1], correction);
+    LabanVectorClear(drift, 2);
+    if (!startUp && filter->accelCount / samples * dt * rate > 2.0f) {
+        LabanVectorSubtract(drift, correction, filter->correction, 2);
+    }
+    memcpy(filter->correction, correction, sizeof correction);
+}
+
+/* True when the field (its horizontal and vertical parts in the level frame, µT) is
+ * within the tolerance of a reference: |f - reference| <= tolerance·|reference|. */
+static bool Near(const LabanFilter *const filter, const float *const field, const float *const reference) {
+    float difference[2];
+    LabanVectorSubtract(difference, field, reference, 2);
+    const float tolerance2 = filter->coefficients.tolerance2;
+    return LabanVectorDot(difference, difference, 2) <= tolerance2 * LabanVectorDot(reference, reference, 2);
+}
+
+/* Follows the field's candidate for a new reference: the running mean of the field
+ * since it became steady (within the tolerance of that mean), with the turn of the
+ * body meanwhile. */
+static void FollowCandidate(LabanFilter *const filter, const bool follow, const float dt) {
+    if (follow && filter->candidateCount > 0.0f && Near(filter, filter->fieldSmooth, filter->candidate)) {
+        filter->steadyTime += dt;
+        filter->steadyTurn += sqrtf(filter->rateSquare) * dt;
+        filter->candidateCount += 1.0f;
+        LabanVectorBlend(filter->candidate, filter->fieldSmooth, 1.0f / filter->candidateCount, 2);
+    } else {
+        filter->steadyTime = 0.0f;
+        filter->steadyTurn = 0.0f;
+        filter->candidateCount = 1.0f;
+        memcpy(filter->candidate, filter->fieldSmooth, sizeof filter->candidate);
+    }
+}
+
+/* Judges the field (its horizontal and vertical parts in the level frame, µT, smoothed,
+ * against the reference) and returns true when it may correct the heading. A disturbed
+ * field that stays steady while the body turns far enough becomes the reference, and
+ * the heading starts again. */
+static bool AcceptField(LabanFilter *const filter, const float *const field, const float dt) {
+    const float smooth = LabanLevelGain(dt, 1.0f / INDICATOR_TIME_CONSTANT, filter->smoothCount, NULL);
+    filter->smoothCount += 1.0f;
+    LabanVectorBlend(filter->fieldSmooth, field, smooth, 2);
+    if (!filter->fieldSeen) {
+        memcpy(filter->reference, filter->fieldSmooth, sizeof filter->reference);
+        filter->fieldSeen = true;
+    }
+    /* The first readings form the reference. */
+    const bool forming = !filter->fieldProven && filter->headingTime < HEADING_WARM_UP;
+    const bool matches = forming || Near(filter, filter->fieldSmooth, filter->reference);
+    FollowCandidate(filter, !matches || !filter->fieldProven, dt);
+    const bool turned = filter->steadyTurn >= filter->coefficients.proofTurn;
+    if (!matches) {
+        filter->magDisturbed = true;
+        const float needed = filter->fieldProven ? filter->settings.newFieldTime : filter->settings.firstFieldTime;
+        if (!(filter->steadyTime >= needed && turned)) {
+            return false;
+        }
+        /* A new field, steady while the body turned: the Earth's, here. */
+        memcpy(filter->reference, filter->candidate, sizeof filter->reference);
+        filter->fieldProven = true;
+        filter->magCount = 0.0f;
+        filter->headingTime = 0.0f;
+        filter->steadyTime = 0.0f;
+        filter->steadyTurn = 0.0f;
+    } else if (!filter->fieldProven && filter->steadyTime >= filter->settings.firstFieldTime && turned) {
+        filter->fieldProven = true;
+    }
+    filter->magDisturbed = false;
+    LabanVectorBlend(filter->reference, field, LabanLevelGain(dt, 1.0f / REFERENCE_TIME_CONSTANT, filter->magCount, NULL),
+                     2);
+    return true;
+}
+
+/* Heading: the block's field turned into I and levelled; writes the heading
+ * correction's drift (a turn about Up, seen in I, rad) for the bias, or zero. */
+static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial, const bool still,
+                           float *const drift) {
+    const LabanFilterCoefficients *const c = &filter->coefficients;
+    const float dt = filter->fieldTime;
+    const float fields = filter->fieldCount;
+    float level[3];
+    LabanVectorClear(drift, 3);
+    LabanVectorRotate(level, filter->inclination, fieldInertial, false);
+    /* The turn about Up (w, z) by its angle's cosine and sine. */
+    const float cosine = filter->heading[0] * filter->heading[0] - filter->heading[1] * filter->heading[1];
+    const float sine = 2.0f * filter->heading[0] * filter->heading[1];
+    const float north = cosine * level[0] - sine * level[1];
+    const float west = sine * level[0] + cosine * level[1];
+    const float horizontal2 = north * north + west * west;
+    const float norm2 = horizontal2 + level[2] * level[2];
+    if (!(horizontal2 > 1e-6f * norm2) || !isfinite(norm2)) {
+        return;
+    }
+    const float field[2] = {sqrtf(horizontal2), level[2]};
+    if (!AcceptField(filter, field, dt)) {
+        return;
+    }
+    const bool warm = filter->headingTime >= HEADING_WARM_UP;
+    /* Settled, an error beyond the limit counts as the limit. */
+    const float error = LabanLevelHeadingError(north, west, warm ? c->headingLimit : (float)INFINITY);
+    bool startUp;
+    const float gain =
+        LabanLevelGain(dt, still ? c->restMagRate : c->magRate, filter->magCount / fields, &startUp);
+    const float change = -gain * error;
+    float turn[2];
+    LabanLevelTurnTo(turn, change);
+    LabanLevelCompose(filter->heading, turn, filter->heading);
+    filter->magCount += fields;
+    filter->headingTime += dt;
+    if (warm && !startUp && filter->fieldProven) {
+        /* A turn about Up, seen in I: Up turned back by the inclination (w, x, y, 0) is
+         * (-2wy, 2wx, 1 - 2(x² + y²)). */
+        const float *const q = filter->inclination;
+        drift[0] = -2.0f * q[0] * q[2] * change;
+        drift[1] = 2.0f * q[0] * q[1] * change;
+        drift[2] = (1.0f - 2.0f * (q[1] * q[1] + q[2] * q[2])) * change;
+    }
+}
+
+/* One word on the bias from a correction's drift (rad in I over the block): a scalar
+ * Kalman update against noise `noise2` ((rad/s)²), the word limited, the variance
+ * reduced by the share of the three axes it tells about. */
+static void LearnBias(LabanFilter *const filter, const float *const drift, const float noise2, const float share,
+                      const float inverseDt) {
+    if (drift[0] == 0.0f && drift[1] == 0.0f && drift[2] == 0.0f) {
+        return;
+    }
+    const float limit = filter->coefficients.biasLimit;
+    const float gain = filter->biasVariance / (filter->biasVariance + noise2);
+    float body[3];
+    LabanVectorRotate(body, filter->strapdown, drift, true);
+    for (size_t i = 0; i < 3; i++) {
+        filter->bias[i] += gain * Clamp(-body[i] * inverseDt, limit);
+    }
+    filter->biasVariance *= 1.0f - share * gain;
+}
+
+/* The block's mean gyroscope (rad/s) and its rate less the bias. */
+static void BlockRate(const LabanFilter *const filter, float *const gyro, float *const rate) {
+    LabanVectorClear(gyro, 3);
+    LabanVectorAxpy(gyro, 1.0f / filter->block.count, filter->block.gyroSum, 3);
+    LabanVectorSubtract(rate, gyro, filter->bias, 3);
+}
+
+/* The first half of a block's corrections, when it closes: inclination and rest. */
+static void CloseBlock(LabanFilter *const filter) {
+    LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
+    LabanFilterHalf *const half = &filter->half;
+    const LabanStillnessBlock *const block = &filter->block;
+    const float dt = block->duration;
+    float gyro[3];
+    float rate[3];
+    float accel[3];
+    float push[3];
+    BlockRate(filter, gyro, rate);
+    IntoInertial(filter, accel, block->accelSum, 1.0f / block->count, rate, 0.5f * (dt - filter->lastDt));
+    const float rateGain = dt < RATE_TIME_CONSTANT ? dt * (1.0f / RATE_TIME_CONSTANT) : 1.0f;
+    filter->rateSquare += rateGain * (LabanVectorDot(rate, rate, 3) - filter->rateSquare);
+    LabanVectorSubtract(push, accel, filter->accelStage[1], 3);
+    half->push2 = LabanVectorDot(push, push, 3);
+    CorrectInclination(filter, accel, dt, half->accelDrift);
+
+    LABAN_STAGE(LABAN_STAGE_REST);
+    (void)LabanStillnessUpdateBlock(&filter->rest, block);
+    if (filter->fieldCount > 0.0f) {
+        float mean[3] = {0.0f, 0.0f, 0.0f};
+        LabanVectorAxpy(mean, 1.0f / filter->fieldCount, filter->fieldSum, 3);
+        LabanStillnessUpdateField(&filter->rest, mean);
+    }
+    half->still = LabanStillnessIsStill(&filter->rest);
+    half->pending = true;
+}
+
+/* The second half, on the next sample (before its strapdown step): heading and bias. */
+static void FinishBlock(LabanFilter *const filter) {
+    LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
+    const LabanFilterCoefficients *const c = &filter->coefficients;
+    LabanFilterHalf *const half = &filter->half;
+    const LabanStillnessBlock *const block = &filter->block;
+    const float dt = block->duration;
+    float gyro[3];
+    float rate[3];
+    float magDrift[3] = {0.0f, 0.0f, 0.0f};
+    BlockRate(filter, gyro, rate);
+    if (filter->fieldCount > 0.0f) {
+        const float inverseFields = 1.0f / filter->fieldCount;
+        float field[3];
+        IntoInertial(filter, field, filter->fieldSum, inverseFields, rate, dt - filter->fieldTimes * inverseFields);
+        CorrectHeading(filter, field, half->still, magDrift);
+        filter->fieldTime = 0.0f;
+    }
+
+    LABAN_STAGE(LABAN_STAGE_BIAS);
+    if (half->still) {
+        const float k = Minimum(dt * c->restBiasRate, 1.0f);
+        LabanVectorBlend(filter->bias, gyro, k, 3);
+        /* The estimate's variance as the low-pass filter carries it: the old error fades
+         * as (1 - k)², the block mean's noise adds k²·σ²/n; never below the rest's floor. */
+        const float floor = REST_BIAS_UNCERTAINTY * REST_BIAS_UNCERTAINTY;
+        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / block->count;
+        const float next = (1.0f - k) * (1.0f - k) * filter->biasVariance + k * k * noise;
+        filter->biasVariance = next > floor ? next : floor;
+    } else if (dt > 0.0f) {
+        filter->biasVariance = Minimum(filter->biasVariance + c->biasWalk2 * dt, c->biasVariance0);
+        const float inverseDt = 1.0f / dt;
+        const float noise2 = c->biasNoise2 * inverseDt;
+        const float accelDrift[3] = {half->accelDrift[0], half->accelDrift[1], 0.0f};
+        /* The accelerometer tells about the two axes across gravity, the field about the third. */
+        LearnBias(filter, accelDrift, noise2 * (1.0f + half->push2 * c->inversePush2), 2.0f / 3.0f, inverseDt);
+        LearnBias(filter, magDrift, noise2, 1.0f / 3.0f, inverseDt);
+    }
+    /* One Newton step for 1/|q| keeps the strapdown a unit quaternion (each step grows
+     * it by θ²/8); a full normalisation if it ever strays. */
+    float *const q = filter->strapdown;
+    const float norm2 = LabanVectorDot(q, q, 4);
+    const float scale = LabanAbsolute(norm2 - 1.0f) < 0.01f ? 1.5f - 0.5f * norm2 : 1.0f / sqrtf(norm2);
+    for (size_t i = 0; i < 4; i++) {
+        q[i] *= scale;
+    }
+    LabanStillnessBlockClear(&filter->block);
+    LabanVectorClear(filter->fieldSum, 3);
+    filter->fieldTimes = 0.0f;
+    filter->fieldCount = 0.0f;
+    half->pending = false;
+}
+
+void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyroscope,
+                       const LabanVector3 *const accelerometer, const LabanVector3 *const magnetometer, const float dt) {
+    const float gyro[3] = {gyroscope->x, gyroscope->y, gyroscope->z};
+    const float accel[3] = {accelerometer->x, accelerometer->y, accelerometer->z};
+    if (!LabanVectorIsFinite(gyro, 3) || !LabanVectorIsFinite(accel, 3) || !isfinite(dt) || dt < 0.0f) {
+        return;
+    }
+    float field[3] = {0.0f, 0.0f, 0.0f};
+    if (magnetometer != NULL) {
+        field[0] = magnetometer->x;
+        field[1] = magnetometer->y;
+        field[2] = magnetometer->z;
+    }
+    const bool hasField = LabanVectorIsFinite(field, 3) && LabanVectorDot(field, field, 3) > 0.0f;
+    if (filter->half.pending) {
+        FinishBlock(filter);
+    }
+    LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
+    if (!filter->initialised) {
+        Start(filter, accel, hasField ? field : NULL);
+        if (!filter->initialised) {
+            return;
+        }
+    } else {
+        /* q ⊗ (1, h), h = (ω - b)·dt/2: a first-order step, renormalised once a block:
+         * w' = w - v·h, v' = v + w h + v × h. */
+        float *const q = filter->strapdown;
+        float h[3];
+        float turn[3];
+        LabanVectorSubtract(h, gyro, filter->bias, 3);
+        for (size_t i = 0; i < 3; i++) {
+            h[i] *= 0.5f * dt;
+        }
+        LabanVectorCross(turn, &q[1], h);
+        LabanVectorAxpy(turn, q[0], h, 3);
+        q[0] -= LabanVectorDot(&q[1], h, 3);
+        LabanVectorAdd(&q[1], turn, 3);
+    }
+    LabanStillnessAccumulate(&filter->block, gyro, accel, dt);
+    filter->lastDt = dt;
+    filter->fieldTime += dt;
+    if (hasField) {
+        LabanVectorAdd(filter->fieldSum, field, 3);
+        filter->fieldTimes += filter->block.duration;
+        filter->fieldCount += 1.0f;
+    }
+    /* A block ends at the sample nearest correctionInterval (half a sample early, so
+     * that float rounding of the summed dt never decides), and at once on the first
+     * field, so that the field's reference forms from the start. */
+    if (filter->block.duration + 0.5f * dt >= filter->settings.correctionInterval ||
+        (filter->fieldCount > 0.0f && !filter->fieldSeen)) {
+        CloseBlock(filter);
+    }
+    LABAN_STAGE(LABAN_STAGE_UPDATE);
+}
+
+LabanQuaternion LabanFilterGetQuaternion(const LabanFilter *const filter) {
+    float turn[2];
+    float product[4];
+    LabanLevelCompose(turn, filter->coefficients.declinationTurn, filter->heading);
+    LabanVectorMultiply(product, filter->inclination, filter->strapdown);
+    /* turn ⊗ product for a turn about Up (w, 0, 0, z), scaled to unit length by one
+     * Newton step (the strapdown's norm grows by up to 1e-5 within a block). */
+    const float q[4] = {turn[0] * product[0] - turn[1] * product[3], turn[0] * product[1] - turn[1] * product[2],
+                        turn[0] * product[2] + turn[1] * product[1], turn[0] * product[3] + turn[1] * product[0]};
+    const float scale = 1.5f - 0.5f * LabanVectorDot(q, q, 4);
+    const LabanQuaternion unit = {q[0] * scale, q[1] * scale, q[2] * scale, q[3] * scale};
+    return unit;
+}
+
+LabanQuaternion LabanFilterGetStrapdown(const LabanFilter *const filter) {
+    const float *const q = filter->strapdown;
+    const float scale = 1.5f - 0.5f * LabanVectorDot(q, q, 4); /* unit length, as GetQuaternion */
+    const LabanQuaternion strapdown = {q[0] * scale, q[1] * scale, q[2] * scale, q[3] * scale};
+    return strapdown;
+}
+
+bool LabanFilterFieldUsed(const LabanFilter *const filter) { return filter->fieldSeen && !filter->magDisturbed; }
+
+LabanFilterDiagnostics LabanFilterGetDiagnostics(const LabanFilter *const filter) {
+    LabanFilterDiagnostics diagnostics;
+    diagnostics.initialised = filter->initialised;
+    diagnostics.still = LabanStillnessIsStill(&filter->rest);
+    diagnostics.magDisturbed = filter->magDisturbed;
+    diagnostics.fieldProven = filter->fieldProven;
+    diagnostics.magNormReference = sqrtf(LabanVectorDot(filter->reference, filter->reference, 2));
+    diagnostics.magDipReference = LabanDegreesFromRadians(LabanLevelAtan2(-filter->reference[1], filter->reference[0]));
+    diagnostics.bias = LabanVector3Make(filter->bias[0], filter->bias[1], filter->bias[2]);
+    diagnostics.biasUncertainty = LabanDegreesFromRadians(sqrtf(filter->biasVariance));
+    return diagnostics;
+}
+
+void LabanFilterRun(LabanFilter *const filter, const float *const gyroscope, const float *const accelerometer,
+                    const float *const magnetometer, const float *const dt, const size_t dtStride, const size_t count,
+                    float *const quaternions) {
+    const LabanVector3 none = LabanVector3Make(NAN, NAN, NAN);
+    for (size_t index = 0; index < count; index++) {
+        const LabanVector3 gyro = LabanVector3FromRow(gyroscope, index);
+        const LabanVector3 accel = LabanVector3FromRow(accelerometer, index);
+        const LabanVector3 field = magnetometer != NULL ? LabanVector3FromRow(magnetometer, index) : none;
+        LabanFilterUpdate(filter, &gyro, &accel, &field, dt[index * dtStride]);
+        const LabanQuaternion q = LabanFilterGetQuaternion(filter);
+        quaternions[4 * index + 0] = q.w;
+        quaternions[4 * index + 1] = q.x;
+        quaternions[4 * index + 2] = q.y;
+        quaternions[4 * index + 3] = q.z;
+    }
+}

@@ -1,0 +1,87 @@
+/**
+ * @file LabanVector.c
+ * @brief Small-array arithmetic, one loop per operation.
+ */
+#include "LabanVector.h"
+
+#include <math.h>
+
+void LabanVectorClear(float *const x, const size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        x[i] = 0.0f;
+    }
+}
+
+void LabanVectorAdd(float *const y, const float *const x, const size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        y[i] += x[i];
+    }
+}
+
+void LabanVectorAxpy(float *const y, const float a, const float *const x, const size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        y[i] += a * x[i];
+    }
+}
+
+void LabanVectorBlend(float *const y, const float *const x, const float k, const size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        y[i] += k * (x[i] - y[i]);
+    }
+}
+
+void LabanVectorSubtract(float *const out, const float *const a, const float *const b, const size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        out[i] = a[i] - b[i];
+    }
+}
+
+float LabanVectorDot(const float *const a, const float *const b, const size_t n) {
+    float sum = 0.0f;
+    for (size_t i = 0; i < n; i++) {
+        sum += a[i] * b[i];
+    }
+    return sum;
+}
+
+void LabanVectorCross(float *const out, const float *const a, const float *const b) {
+    /* out[i] = a[i+1] b[i+2] - a[i+2] b[i+1], indices mod 3. */
+    for (size_t i = 0; i < 3; i++) {
+        const size_t j = i == 2 ? 0 : i + 1;
+        const size_t k = j == 2 ? 0 : j + 1;
+        out[i] = a[j] * b[k] - a[k] * b[j];
+    }
+}
+
+bool LabanVectorIsFinite(const float *const x, const size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(x[i])) {
+            return false;
+        }
+    }
+    return true;
+}
+
+void LabanVectorMultiply(float *const out, const float *const a, const float *const b) {
+    /* out_w = a_w b_w - a_v · b_v;  out_v = a_w b_v + b_w a_v + a_v × b_v. */
+    LabanVectorCross(&out[1], &a[1], &b[1]);
+    out[0] = a[0] * b[0] - LabanVectorDot(&a[1], &b[1], 3);
+    LabanVectorAxpy(&out[1], a[0], &b[1], 3);
+    LabanVectorAxpy(&out[1], b[0], &a[1], 3);
+}
+
+void LabanVectorRotate(float *const out, const float *const q, const float *const v, const bool inverse) {
+    float u[3]; /* the vector part, negated for the inverse */
+    float t[3]; /* 2 (u × v) */
+    for (size_t i = 0; i < 3; i++) {
+        u[i] = inverse ? -q[i + 1] : q[i + 1];
+    }
+    LabanVectorCross(t, u, v);
+    for (size_t i = 0; i < 3; i++) {
+        t[i] += t[i];
+    }
+    LabanVectorCross(out, u, t);
+    for (size_t i = 0; i < 3; i++) {
+        out[i] += v[i] + q[0] * t[i];
+    }
+}

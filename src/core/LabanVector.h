@@ -1,0 +1,61 @@
+/**
+ * @file LabanVector.h
+ * @brief Small-array arithmetic for the estimators' state: vectors as float[n] and
+ *        quaternions as float[4] (w, x, y, z), passed by pointer, out of line.
+ *
+ * The estimators that run on the ATmega328P keep their state in arrays and do their
+ * arithmetic through these functions: there every float operation is a call with its
+ * register moves, so one loop in one place is a fraction of the flash that the same
+ * operations written out at every use would take. The host's build inlines them
+ * across files (IPO). Units are the caller's. Outputs may not alias inputs unless a
+ * function says so.
+ */
+#ifndef LABAN_VECTOR_H
+#define LABAN_VECTOR_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** x[i] = 0 for i < n. */
+void LabanVectorClear(float *x, size_t n);
+
+/** y[i] += x[i] for i < n. */
+void LabanVectorAdd(float *y, const float *x, size_t n);
+
+/** y[i] += a·x[i] for i < n (y may be x). */
+void LabanVectorAxpy(float *y, float a, const float *x, size_t n);
+
+/** y[i] += k·(x[i] - y[i]) for i < n: a first-order low-pass step towards x. */
+void LabanVectorBlend(float *y, const float *x, float k, size_t n);
+
+/** out[i] = a[i] - b[i] for i < n (out may be a or b). */
+void LabanVectorSubtract(float *out, const float *a, const float *b, size_t n);
+
+/** Σ a[i]·b[i] for i < n. */
+float LabanVectorDot(const float *a, const float *b, size_t n);
+
+/** out = a × b, 3-vectors (out may not alias a or b). */
+void LabanVectorCross(float *out, const float *a, const float *b);
+
+/** True when all n values are finite. */
+bool LabanVectorIsFinite(const float *x, size_t n);
+
+/** out = a ⊗ b, quaternions (w, x, y, z) (out may not alias a or b): 16 products, 12 sums. */
+void LabanVectorMultiply(float *out, const float *a, const float *b);
+
+/**
+ * out = v rotated by the unit quaternion q (inverse = false), or by its inverse
+ * (inverse = true): v + 2w (u × v) + 2 u × (u × v), u = ±(x, y, z); 18 products,
+ * 12 sums. out may not alias v.
+ */
+void LabanVectorRotate(float *out, const float *q, const float *v, bool inverse);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
