@@ -5,6 +5,7 @@
 #include "LabanSeedFilter.h"
 
 #include "LabanAttitude.h"
+#include "LabanConfig.h"
 
 const LabanSeedFilterSettings LabanSeedFilterDefaultSettings = {
     .tilt = {.angleNoise = 0.005f, .rateNoise = 0.1f, .r = 0.12f},
@@ -55,14 +56,12 @@ static void Start(LabanKalman2 *const filter, const float angle, const float rat
     LabanKalman2Initialise(filter, &LabanKalman2DefaultSettings, angle, rate, covariance);
 }
 
-/* Predict with u over dt with the noise densities, then update with z (NaN: none). */
-static void Step(LabanKalman2 *const filter, const LabanSeedFilterNoise *const noise, const float u, const float dt,
-                 const float z) {
+/* Predict with u over dt with the noise densities. */
+static void Predict(LabanKalman2 *const filter, const LabanSeedFilterNoise *const noise, const float u, const float dt) {
     const LabanKalman2Settings settings = {noise->angleNoise * noise->angleNoise * dt,
                                            noise->rateNoise * noise->rateNoise * dt, noise->r};
     LabanKalman2SetSettings(filter, &settings);
     (void)LabanKalman2Predict(filter, u, dt);
-    (void)LabanKalman2Update(filter, z);
 }
 
 void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 gyroscope,
@@ -71,13 +70,16 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 gyr
         return;
     }
     const LabanSeedFilterSettings *const s = &filter->settings;
+    const float missing = NAN; /* no measurement: a prediction only */
+    /* The estimates before this sample's prediction: the measurements are moved to within
+     * ±180° of these. */
+    const float roll = filter->roll.x[0];
+    const float heading = filter->heading.x[0];
     LabanRollPitch tilt;
-    const bool hasTilt = LabanAttitudeRollPitch(accelerometer, &tilt) == LABAN_ATTITUDE_OK;
-    float heading = NAN;
-    const bool hasHeading = LabanVector3IsFinite(magnetometer) &&
-                            LabanAttitudeHeading(accelerometer, magnetometer, s->declination, &heading) ==
-                                LABAN_ATTITUDE_OK;
+    bool hasTilt;
     if (!filter->initialised) {
+        LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
+        hasTilt = LabanAttitudeRollPitch(accelerometer, &tilt) == LABAN_ATTITUDE_OK;
         if (!hasTilt) {
             return;
         }
@@ -86,23 +88,39 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 gyr
         Start(&filter->pitch, tilt.pitch, filter->rates.y, s->tilt.r);
         filter->initialised = true;
     } else {
-        const float missing = NAN; /* no measurement: a prediction only */
+        /* The gyroscope: the Euler rates at the estimate, their change as the control,
+         * and every filter's prediction. */
+        LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
         const LabanVector3 rates = EulerRates(gyroscope, filter->roll.x[0], filter->pitch.x[0]);
         const float perDt = dt > 0.0f ? 1.0f / dt : 0.0f;
         const LabanVector3 u = LabanVector3Scale(LabanVector3Subtract(rates, filter->rates), perDt);
         filter->rates = rates;
-        Step(&filter->roll, &s->tilt, u.x, dt, hasTilt ? Near(tilt.roll, filter->roll.x[0]) : missing);
-        Step(&filter->pitch, &s->tilt, u.y, dt, hasTilt ? tilt.pitch : missing);
-        filter->roll.x[0] = LabanWrap180(filter->roll.x[0]);
+        Predict(&filter->roll, &s->tilt, u.x, dt);
+        Predict(&filter->pitch, &s->tilt, u.y, dt);
         if (filter->headingStarted) {
-            Step(&filter->heading, &s->heading, u.z, dt, hasHeading ? Near(heading, filter->heading.x[0]) : missing);
-            filter->heading.x[0] = LabanWrap360(filter->heading.x[0]);
+            Predict(&filter->heading, &s->heading, u.z, dt);
         }
+        /* The accelerometer: roll and pitch measured, their filters updated. */
+        LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
+        hasTilt = LabanAttitudeRollPitch(accelerometer, &tilt) == LABAN_ATTITUDE_OK;
+        (void)LabanKalman2Update(&filter->roll, hasTilt ? Near(tilt.roll, roll) : missing);
+        (void)LabanKalman2Update(&filter->pitch, hasTilt ? tilt.pitch : missing);
+        filter->roll.x[0] = LabanWrap180(filter->roll.x[0]);
     }
-    if (!filter->headingStarted && hasHeading) {
-        Start(&filter->heading, heading, filter->rates.z, s->heading.r);
+    /* The magnetometer: the heading measured, its filter updated (or started). */
+    LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
+    float measured = NAN;
+    const bool hasHeading = LabanVector3IsFinite(magnetometer) &&
+                            LabanAttitudeHeading(accelerometer, magnetometer, s->declination, &measured) ==
+                                LABAN_ATTITUDE_OK;
+    if (filter->headingStarted) {
+        (void)LabanKalman2Update(&filter->heading, hasHeading ? Near(measured, heading) : missing);
+        filter->heading.x[0] = LabanWrap360(filter->heading.x[0]);
+    } else if (hasHeading) {
+        Start(&filter->heading, measured, filter->rates.z, s->heading.r);
         filter->headingStarted = true;
     }
+    LABAN_STAGE(LABAN_STAGE_UPDATE);
 }
 
 LabanEuler LabanSeedFilterGetEuler(const LabanSeedFilter *const filter) {
