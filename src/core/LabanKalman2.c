@@ -4,6 +4,7 @@
  */
 #include "LabanKalman2.h"
 
+#include <float.h>
 #include <math.h>
 
 const LabanKalman2Settings LabanKalman2DefaultSettings = {
@@ -28,23 +29,39 @@ void LabanKalman2SetSettings(LabanKalman2 *const filter, const LabanKalman2Setti
     filter->settings = *settings;
 }
 
-bool LabanKalman2Predict(LabanKalman2 *const filter, const float u, const float dt) {
-    if (!isfinite(u) || !isfinite(dt) || dt < 0.0f) {
+bool LabanKalman2StepMake(LabanKalman2Step *const step, const float dt) {
+    if (!isfinite(dt) || dt < 0.0f) {
         return false;
     }
-    const float halfDt2 = 0.5f * dt * dt;
-    filter->x[0] = filter->x[0] + dt * filter->x[1] + halfDt2 * u;
+    step->dt = dt;
+    step->dt2 = dt * dt;
+    step->halfDt2 = 0.5f * step->dt2;
+    return true;
+}
+
+bool LabanKalman2PredictStep(LabanKalman2 *const filter, const float u, const LabanKalman2Step *const step) {
+    if (!isfinite(u)) {
+        return false;
+    }
+    const float dt = step->dt;
+    filter->x[0] = filter->x[0] + dt * filter->x[1] + step->halfDt2 * u;
     filter->x[1] = filter->x[1] + dt * u;
 
     const float p11 = filter->p[0][0];
     const float p12 = filter->p[0][1];
     const float p21 = filter->p[1][0];
     const float p22 = filter->p[1][1];
-    filter->p[0][0] = p11 + dt * (p12 + p21) + dt * dt * p22 + filter->settings.q1;
-    filter->p[0][1] = p12 + dt * p22;
-    filter->p[1][0] = p21 + dt * p22;
+    const float dtP22 = dt * p22;
+    filter->p[0][0] = p11 + dt * (p12 + p21) + step->dt2 * p22 + filter->settings.q1;
+    filter->p[0][1] = p12 + dtP22;
+    filter->p[1][0] = p21 + dtP22;
     filter->p[1][1] = p22 + filter->settings.q2;
     return true;
+}
+
+bool LabanKalman2Predict(LabanKalman2 *const filter, const float u, const float dt) {
+    LabanKalman2Step step;
+    return isfinite(u) && LabanKalman2StepMake(&step, dt) && LabanKalman2PredictStep(filter, u, &step);
 }
 
 LabanKalman2Diagnostics LabanKalman2Update(LabanKalman2 *const filter, const float z) {
@@ -53,26 +70,29 @@ LabanKalman2Diagnostics LabanKalman2Update(LabanKalman2 *const filter, const flo
     const float p12 = filter->p[0][1];
     const float p21 = filter->p[1][0];
     const float p22 = filter->p[1][1];
-    diagnostics.innovationVariance = p11 + filter->settings.r;
+    const float r = filter->settings.r;
+    diagnostics.innovationVariance = p11 + r;
     if (!isfinite(z)) {
         return diagnostics;
     }
     diagnostics.innovation = z - filter->x[0];
     diagnostics.updated = true;
-    /* P11 + R = 0 only when both the prediction and the measurement claim
-     * certainty; the gain is then left at 0 (keep the prediction). */
-    if (diagnostics.innovationVariance > 0.0f) {
-        diagnostics.gain[0] = p11 / diagnostics.innovationVariance;
-        diagnostics.gain[1] = p21 / diagnostics.innovationVariance;
+    /* P11 + R = 0 only when both the prediction and the measurement claim certainty;
+     * the gain is then left at 0 (keep the prediction). So is a sum below FLT_MIN,
+     * whose reciprocal would overflow (the AVR has no such numbers: there it is 0). */
+    float oneMinusK1 = 1.0f;
+    if (diagnostics.innovationVariance >= FLT_MIN) {
+        /* The seed's (1 - K1) = 1 - P11/(P11 + R) is computed as R/(P11 + R): the same
+         * number without the cancellation that costs float32 its digits when R << P11.
+         * Likewise P21 - K2·P11 = P21·(1 - K1). */
+        const float inverse = 1.0f / diagnostics.innovationVariance;
+        diagnostics.gain[0] = p11 * inverse;
+        diagnostics.gain[1] = p21 * inverse;
+        oneMinusK1 = r * inverse;
     }
     const float k2 = diagnostics.gain[1];
     filter->x[0] += diagnostics.gain[0] * diagnostics.innovation;
     filter->x[1] += k2 * diagnostics.innovation;
-    /* The seed's (1 - K1) = 1 - P11/(P11 + R) is computed as R/(P11 + R): the same
-     * number without the cancellation that costs float32 its digits when R << P11.
-     * Likewise P21 - K2·P11 = P21·(1 - K1). */
-    const float oneMinusK1 =
-        diagnostics.innovationVariance > 0.0f ? filter->settings.r / diagnostics.innovationVariance : 1.0f;
     filter->p[0][0] = oneMinusK1 * p11;
     filter->p[0][1] = oneMinusK1 * p12;
     filter->p[1][0] = oneMinusK1 * p21;

@@ -21,7 +21,8 @@
  *     P11 <- (1 - K1)·P11,   P12 <- (1 - K1)·P12,
  *     P21 <- P21 - K2·P11,   P22 <- P22 - K2·P12
  * with 1 - K1 evaluated as R / (P11 + R) and P21 - K2·P11 as (1 - K1)·P21, the same
- * values without float32 cancellation when R << P11.
+ * values without float32 cancellation when R << P11; the three quotients share one
+ * division, 1 / (P11 + R).
  *
  * The seed's notes: R -> 0 gives K1 -> 1 (trust the measurement); R -> infinity
  * gives K1 -> 0 (trust the prediction); Q keeps P from collapsing to 0, for with
@@ -79,6 +80,17 @@ typedef struct {
     float innovationVariance; /**< P11 + R, position² */
 } LabanKalman2Diagnostics;
 
+/**
+ * What a prediction computes from dt alone: dt (s), dt² (s²) and dt²/2 (s²). A caller
+ * whose dt repeats makes it once (LabanKalman2StepMake) and predicts with it
+ * (LabanKalman2PredictStep): the same numbers as LabanKalman2Predict, two products fewer.
+ */
+typedef struct {
+    float dt;      /**< s */
+    float dt2;     /**< dt², s² */
+    float halfDt2; /**< dt²/2, s² */
+} LabanKalman2Step;
+
 /** Initialises the filter with settings, initial state [x0, v0] and covariance p0 (rows). */
 void LabanKalman2Initialise(LabanKalman2 *filter, const LabanKalman2Settings *settings, float position,
                             float velocity, const float covariance[2][2]);
@@ -91,6 +103,18 @@ void LabanKalman2SetSettings(LabanKalman2 *filter, const LabanKalman2Settings *s
  * nothing when u or dt is not finite or dt is negative.
  */
 bool LabanKalman2Predict(LabanKalman2 *filter, float u, float dt);
+
+/**
+ * Makes the step for dt (s). Returns false and leaves *step unchanged when dt is not
+ * finite or is negative.
+ */
+bool LabanKalman2StepMake(LabanKalman2Step *step, float dt);
+
+/**
+ * LabanKalman2Predict with control u (acceleration) over a step made by
+ * LabanKalman2StepMake. Returns false and changes nothing when u is not finite.
+ */
+bool LabanKalman2PredictStep(LabanKalman2 *filter, float u, const LabanKalman2Step *step);
 
 /** Update with a position measurement z; a non-finite z means "no measurement". */
 LabanKalman2Diagnostics LabanKalman2Update(LabanKalman2 *filter, float z);

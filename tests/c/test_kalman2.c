@@ -122,6 +122,17 @@ static void TestPredictionAndBadInput(void) {
     CHECK(!LabanKalman2Predict(&filter, 1.0f, INFINITY));
     CHECK(!LabanKalman2Update(&filter, NAN).updated);
     CHECK(filter.x[0] == saved.x[0] && filter.p[0][0] == saved.p[0][0] && filter.p[1][1] == saved.p[1][1]);
+    /* A step made once predicts as Predict does, and refuses what Predict refuses. */
+    LabanKalman2Step step = {0, 0, 0};
+    CHECK(!LabanKalman2StepMake(&step, -0.01f) && !LabanKalman2StepMake(&step, NAN) && step.dt == 0.0f);
+    CHECK(LabanKalman2StepMake(&step, 0.01f) && step.dt == 0.01f && step.halfDt2 == 0.5f * step.dt2);
+    LabanKalman2 stepped = filter;
+    CHECK(!LabanKalman2PredictStep(&stepped, INFINITY, &step));
+    CHECK(stepped.x[0] == filter.x[0] && stepped.p[0][0] == filter.p[0][0]);
+    CHECK(LabanKalman2PredictStep(&stepped, 3.0f, &step) && LabanKalman2Predict(&filter, 3.0f, 0.01f));
+    CHECK(stepped.x[0] == filter.x[0] && stepped.x[1] == filter.x[1]);
+    CHECK(stepped.p[0][0] == filter.p[0][0] && stepped.p[0][1] == filter.p[0][1] &&
+          stepped.p[1][0] == filter.p[1][0] && stepped.p[1][1] == filter.p[1][1]);
     float state[2], covariance[2][2];
     LabanKalman2GetState(&filter, state);
     LabanKalman2GetCovariance(&filter, covariance);
