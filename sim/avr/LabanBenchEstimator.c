@@ -66,7 +66,7 @@ void LabanBenchEstimatorUpdate(const float *const input) {
     const LabanVector3 magnetometer = Row(input, LABAN_BENCH_MAGNETOMETER);
     const float dt = input[LABAN_BENCH_DT];
     LABAN_STAGE(LABAN_STAGE_UPDATE);
-    LabanSeedFilterUpdate(&state, gyroscope, accelerometer, magnetometer, dt);
+    LabanSeedFilterUpdate(&state, &gyroscope, &accelerometer, &magnetometer, dt);
     LABAN_STAGE(0);
 }
 

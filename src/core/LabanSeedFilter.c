@@ -18,17 +18,23 @@ const LabanSeedFilterSettings LabanSeedFilterDefaultSettings = {
 
 void LabanSeedFilterInitialise(LabanSeedFilter *const filter, const LabanSeedFilterSettings *const settings) {
     const float zero[2][2] = {{0.0f, 0.0f}, {0.0f, 0.0f}};
+    const LabanKalman2Settings tilt = {0.0f, 0.0f, settings->tilt.r};
+    const LabanKalman2Settings heading = {0.0f, 0.0f, settings->heading.r};
     filter->settings = *settings;
-    LabanKalman2Initialise(&filter->roll, &LabanKalman2DefaultSettings, 0.0f, 0.0f, zero);
-    LabanKalman2Initialise(&filter->pitch, &LabanKalman2DefaultSettings, 0.0f, 0.0f, zero);
-    LabanKalman2Initialise(&filter->heading, &LabanKalman2DefaultSettings, 0.0f, 0.0f, zero);
+    LabanKalman2Initialise(&filter->roll, &tilt, 0.0f, 0.0f, zero);
+    LabanKalman2Initialise(&filter->pitch, &tilt, 0.0f, 0.0f, zero);
+    LabanKalman2Initialise(&filter->heading, &heading, 0.0f, 0.0f, zero);
+    filter->coefficients.step.dt = NAN; /* no dt yet: the first update derives the rest */
+    filter->coefficients.step.dt2 = 0.0f;
+    filter->coefficients.step.halfDt2 = 0.0f;
+    filter->coefficients.perDt = 0.0f;
     filter->rates = LabanVector3Make(0.0f, 0.0f, 0.0f);
     filter->initialised = false;
     filter->headingStarted = false;
 }
 
 /* Body rate (rad/s) -> roll', pitch', heading' (°/s) at the given roll and pitch (degrees). */
-static LabanVector3 EulerRates(const LabanVector3 rate, const float roll, const float pitch) {
+static LabanVector3 EulerRates(const LabanVector3 *const rate, const float roll, const float pitch) {
     const float phi = LabanRadiansFromDegrees(roll);
     const float theta = LabanRadiansFromDegrees(pitch);
     const float sinPhi = sinf(phi);
@@ -38,8 +44,8 @@ static LabanVector3 EulerRates(const LabanVector3 rate, const float roll, const 
     if (LabanAbsolute(cosTheta) < MINIMUM_COS_PITCH) {
         cosTheta = cosTheta < 0.0f ? -MINIMUM_COS_PITCH : MINIMUM_COS_PITCH;
     }
-    const float vertical = sinPhi * rate.y + cosPhi * rate.z; /* (sin φ ωy + cos φ ωz) */
-    const LabanVector3 euler = {rate.x + vertical * sinTheta / cosTheta, cosPhi * rate.y - sinPhi * rate.z,
+    const float vertical = sinPhi * rate->y + cosPhi * rate->z; /* (sin φ ωy + cos φ ωz) */
+    const LabanVector3 euler = {rate->x + vertical * sinTheta / cosTheta, cosPhi * rate->y - sinPhi * rate->z,
                                 -vertical / cosTheta};
     return LabanVector3Scale(euler, LABAN_DEGREES_PER_RADIAN);
 }
@@ -49,27 +55,38 @@ static float Near(const float measurement, const float estimate) {
     return estimate + LabanWrap180(measurement - estimate);
 }
 
-/* Starts one angle's filter at a measurement, rate as given, with the measurement's
- * variance and a rate variance of (10 °/s)². */
-static void Start(LabanKalman2 *const filter, const float angle, const float rate, const float r) {
-    const float covariance[2][2] = {{r, 0.0f}, {0.0f, 100.0f}};
-    LabanKalman2Initialise(filter, &LabanKalman2DefaultSettings, angle, rate, covariance);
-}
-
-/* Predict with u over dt with the noise densities. */
-static void Predict(LabanKalman2 *const filter, const LabanSeedFilterNoise *const noise, const float u, const float dt) {
+/* One angle's process noise for dt (s) from its densities: q1 = angleNoise²·dt,
+ * q2 = rateNoise²·dt; r as set. */
+static void SetNoise(LabanKalman2 *const filter, const LabanSeedFilterNoise *const noise, const float dt) {
     const LabanKalman2Settings settings = {noise->angleNoise * noise->angleNoise * dt,
                                            noise->rateNoise * noise->rateNoise * dt, noise->r};
     LabanKalman2SetSettings(filter, &settings);
-    (void)LabanKalman2Predict(filter, u, dt);
 }
 
-void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 gyroscope,
-                           const LabanVector3 accelerometer, const LabanVector3 magnetometer, const float dt) {
-    if (!LabanVector3IsFinite(gyroscope) || !LabanVector3IsFinite(accelerometer) || !isfinite(dt) || dt < 0.0f) {
+/* Starts one angle's filter at a measurement, rate as given, with the measurement's
+ * variance and a rate variance of (10 °/s)², keeping its noise settings. */
+static void Start(LabanKalman2 *const filter, const float angle, const float rate) {
+    const LabanKalman2Settings settings = filter->settings;
+    const float covariance[2][2] = {{settings.r, 0.0f}, {0.0f, 100.0f}};
+    LabanKalman2Initialise(filter, &settings, angle, rate, covariance);
+}
+
+void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *const gyroscope,
+                           const LabanVector3 *const accelerometer, const LabanVector3 *const magnetometer,
+                           const float dt) {
+    if (!LabanVector3IsFinite(*gyroscope) || !LabanVector3IsFinite(*accelerometer) || !isfinite(dt) || dt < 0.0f) {
         return;
     }
     const LabanSeedFilterSettings *const s = &filter->settings;
+    LabanSeedFilterCoefficients *const c = &filter->coefficients;
+    if (!(dt == c->step.dt)) {
+        /* A new dt (the first, or a change of rate): what follows from it, once. */
+        (void)LabanKalman2StepMake(&c->step, dt);
+        c->perDt = dt > 0.0f ? 1.0f / dt : 0.0f;
+        SetNoise(&filter->roll, &s->tilt, dt);
+        SetNoise(&filter->pitch, &s->tilt, dt);
+        SetNoise(&filter->heading, &s->heading, dt);
+    }
     const float missing = NAN; /* no measurement: a prediction only */
     /* The estimates before this sample's prediction: the measurements are moved to within
      * ±180° of these. */
@@ -79,30 +96,29 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 gyr
     bool hasTilt;
     if (!filter->initialised) {
         LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
-        hasTilt = LabanAttitudeRollPitch(accelerometer, &tilt) == LABAN_ATTITUDE_OK;
+        hasTilt = LabanAttitudeRollPitch(*accelerometer, &tilt) == LABAN_ATTITUDE_OK;
         if (!hasTilt) {
             return;
         }
         filter->rates = EulerRates(gyroscope, tilt.roll, tilt.pitch);
-        Start(&filter->roll, tilt.roll, filter->rates.x, s->tilt.r);
-        Start(&filter->pitch, tilt.pitch, filter->rates.y, s->tilt.r);
+        Start(&filter->roll, tilt.roll, filter->rates.x);
+        Start(&filter->pitch, tilt.pitch, filter->rates.y);
         filter->initialised = true;
     } else {
         /* The gyroscope: the Euler rates at the estimate, their change as the control,
          * and every filter's prediction. */
         LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
-        const LabanVector3 rates = EulerRates(gyroscope, filter->roll.x[0], filter->pitch.x[0]);
-        const float perDt = dt > 0.0f ? 1.0f / dt : 0.0f;
-        const LabanVector3 u = LabanVector3Scale(LabanVector3Subtract(rates, filter->rates), perDt);
+        const LabanVector3 rates = EulerRates(gyroscope, roll, filter->pitch.x[0]);
+        const LabanVector3 u = LabanVector3Scale(LabanVector3Subtract(rates, filter->rates), c->perDt);
         filter->rates = rates;
-        Predict(&filter->roll, &s->tilt, u.x, dt);
-        Predict(&filter->pitch, &s->tilt, u.y, dt);
+        (void)LabanKalman2PredictStep(&filter->roll, u.x, &c->step);
+        (void)LabanKalman2PredictStep(&filter->pitch, u.y, &c->step);
         if (filter->headingStarted) {
-            Predict(&filter->heading, &s->heading, u.z, dt);
+            (void)LabanKalman2PredictStep(&filter->heading, u.z, &c->step);
         }
         /* The accelerometer: roll and pitch measured, their filters updated. */
         LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
-        hasTilt = LabanAttitudeRollPitch(accelerometer, &tilt) == LABAN_ATTITUDE_OK;
+        hasTilt = LabanAttitudeRollPitch(*accelerometer, &tilt) == LABAN_ATTITUDE_OK;
         (void)LabanKalman2Update(&filter->roll, hasTilt ? Near(tilt.roll, roll) : missing);
         (void)LabanKalman2Update(&filter->pitch, hasTilt ? tilt.pitch : missing);
         filter->roll.x[0] = LabanWrap180(filter->roll.x[0]);
@@ -110,14 +126,14 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 gyr
     /* The magnetometer: the heading measured, its filter updated (or started). */
     LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
     float measured = NAN;
-    const bool hasHeading = LabanVector3IsFinite(magnetometer) &&
-                            LabanAttitudeHeading(accelerometer, magnetometer, s->declination, &measured) ==
+    const bool hasHeading = magnetometer != NULL && LabanVector3IsFinite(*magnetometer) &&
+                            LabanAttitudeHeading(*accelerometer, *magnetometer, s->declination, &measured) ==
                                 LABAN_ATTITUDE_OK;
     if (filter->headingStarted) {
         (void)LabanKalman2Update(&filter->heading, hasHeading ? Near(measured, heading) : missing);
         filter->heading.x[0] = LabanWrap360(filter->heading.x[0]);
     } else if (hasHeading) {
-        Start(&filter->heading, measured, filter->rates.z, s->heading.r);
+        Start(&filter->heading, measured, filter->rates.z);
         filter->headingStarted = true;
     }
     LABAN_STAGE(LABAN_STAGE_UPDATE);
@@ -140,9 +156,10 @@ void LabanSeedFilterRun(LabanSeedFilter *const filter, const float *const gyrosc
                         const size_t count, float *const quaternions) {
     const LabanVector3 none = LabanVector3Make(NAN, NAN, NAN);
     for (size_t index = 0; index < count; index++) {
-        LabanSeedFilterUpdate(filter, LabanVector3FromRow(gyroscope, index), LabanVector3FromRow(accelerometer, index),
-                              magnetometer != NULL ? LabanVector3FromRow(magnetometer, index) : none,
-                              dt[index * dtStride]);
+        const LabanVector3 gyro = LabanVector3FromRow(gyroscope, index);
+        const LabanVector3 accel = LabanVector3FromRow(accelerometer, index);
+        const LabanVector3 field = magnetometer != NULL ? LabanVector3FromRow(magnetometer, index) : none;
+        LabanSeedFilterUpdate(filter, &gyro, &accel, &field, dt[index * dtStride]);
         const LabanQuaternion q = LabanSeedFilterGetQuaternion(filter);
         quaternions[4 * index + 0] = q.w;
         quaternions[4 * index + 1] = q.x;

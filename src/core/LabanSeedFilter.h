@@ -71,9 +71,16 @@ typedef struct {
 /** Documented defaults (see each field). */
 extern const LabanSeedFilterSettings LabanSeedFilterDefaultSettings;
 
+/** What the update derives from dt, once for each new dt (the filters' q1 and q2 too). */
+typedef struct {
+    LabanKalman2Step step; /**< dt (s; NAN before the first sample), dt² and dt²/2 (s²) */
+    float perDt;           /**< 1/dt, 1/s (0 for dt = 0) */
+} LabanSeedFilterCoefficients;
+
 /** Filter state: plain data, stack-allocatable, copied to save and restore. */
 typedef struct {
     LabanSeedFilterSettings settings;
+    LabanSeedFilterCoefficients coefficients;
     LabanKalman2 roll;    /**< degrees, °/s */
     LabanKalman2 pitch;   /**< degrees, °/s */
     LabanKalman2 heading; /**< degrees, °/s */
@@ -86,14 +93,14 @@ typedef struct {
 void LabanSeedFilterInitialise(LabanSeedFilter *filter, const LabanSeedFilterSettings *settings);
 
 /**
- * One sample: gyroscope (rad/s), accelerometer (m/s²), magnetometer (µT, NaN when no
- * new reading), body frame, calibrated; dt in s since the previous sample. A
- * non-finite gyroscope or accelerometer reading, or a bad dt, leaves the state
- * unchanged; an accelerometer or field that gives no angle (zero, along gravity)
- * makes that step a prediction only.
+ * One sample: gyroscope (rad/s), accelerometer (m/s²), magnetometer (µT; NaN, or a
+ * NULL pointer, when there is no new reading), body frame, calibrated, passed by
+ * pointer; dt in s since the previous sample. A non-finite gyroscope or accelerometer
+ * reading, or a bad dt, leaves the state unchanged; an accelerometer or field that
+ * gives no angle (zero, along gravity) makes that step a prediction only.
  */
-void LabanSeedFilterUpdate(LabanSeedFilter *filter, LabanVector3 gyroscope, LabanVector3 accelerometer,
-                           LabanVector3 magnetometer, float dt);
+void LabanSeedFilterUpdate(LabanSeedFilter *filter, const LabanVector3 *gyroscope, const LabanVector3 *accelerometer,
+                           const LabanVector3 *magnetometer, float dt);
 
 /** Roll, pitch and heading, degrees (heading 0 until the first magnetometer sample). */
 LabanEuler LabanSeedFilterGetEuler(const LabanSeedFilter *filter);

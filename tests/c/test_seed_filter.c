@@ -31,7 +31,7 @@ static void TestRollAgainstMatrixForm(void) {
         const LabanVector3 gyro = LabanVector3Make((float)rate, 0, 0);
         const LabanVector3 accel = LabanVector3Make(0, (float)ay, (float)az);
         const LabanVector3 mag = LabanVector3Make(20, (float)(-40 * sin(truth)), (float)(-40 * cos(truth)));
-        LabanSeedFilterUpdate(&filter, gyro, accel, mag, (float)DT);
+        LabanSeedFilterUpdate(&filter, &gyro, &accel, &mag, (float)DT);
         /* The reference sees what the filter saw: the float32 readings. */
         const double z = atan2((double)accel.y, (double)accel.z) * 180 / PI;
         const double rateDeg = (double)gyro.x * 180 / PI;
@@ -74,9 +74,9 @@ static void TestHeadingWrap(void) {
         const LabanVector3 gyro = LabanVector3Make(0, 0, (float)(-30 * PI / 180));
         /* Field of a level sensor heading h: north seen at -h about Up. */
         const LabanVector3 mag = LabanVector3Make((float)(20 * cos(h)), (float)(20 * sin(h)), -40);
-        const LabanVector3 none = LabanVector3Make(NAN, NAN, NAN);
+        const LabanVector3 level = LabanVector3Make(0, 0, 9.81f);
         const int hasMag = k % 3 == 0;
-        LabanSeedFilterUpdate(&filter, gyro, LabanVector3Make(0, 0, 9.81f), hasMag ? mag : none, (float)DT);
+        LabanSeedFilterUpdate(&filter, &gyro, &level, hasMag ? &mag : NULL, (float)DT);
         const double z = hasMag ? fmod(atan2((double)mag.y, (double)mag.x) * 180 / PI + 360, 360) : NAN;
         const double rate = (double)(-gyro.z) * 180 / PI;
         if (k == 0) {
@@ -118,7 +118,8 @@ static void TestFrames(void) {
                 gyro.y = (float)rate;
                 accel = LabanVector3Make((float)(-9.81 * sin(angle)), 0, (float)(9.81 * cos(angle)));
             }
-            LabanSeedFilterUpdate(&filter, gyro, accel, LabanVector3Make(NAN, NAN, NAN), (float)DT);
+            const LabanVector3 none = LabanVector3Make(NAN, NAN, NAN);
+            LabanSeedFilterUpdate(&filter, &gyro, &accel, &none, (float)DT);
             const LabanEuler e = LabanSeedFilterGetEuler(&filter);
             const LabanEuler fromQuaternion = LabanQuaternionToEuler(LabanSeedFilterGetQuaternion(&filter));
             worst = fmax(worst, fabs((axis == 0 ? e.roll : e.pitch) - angle * 180 / PI));
@@ -139,15 +140,17 @@ static void TestBadSamples(void) {
     const LabanVector3 gyro = LabanVector3Make(0.01f, 0, 0);
     const LabanVector3 accel = LabanVector3Make(0, 1, 9.7f);
     const LabanVector3 mag = LabanVector3Make(20, 0, -40);
-    for (int k = 0; k < 400; k++) LabanSeedFilterUpdate(&filter, gyro, accel, mag, (float)DT);
+    for (int k = 0; k < 400; k++) LabanSeedFilterUpdate(&filter, &gyro, &accel, &mag, (float)DT);
     const LabanSeedFilter saved = filter;
-    LabanSeedFilterUpdate(&filter, LabanVector3Make(NAN, 0, 0), accel, mag, (float)DT);
-    LabanSeedFilterUpdate(&filter, gyro, LabanVector3Make(0, INFINITY, 0), mag, (float)DT);
-    LabanSeedFilterUpdate(&filter, gyro, accel, mag, -1.0f);
-    LabanSeedFilterUpdate(&filter, gyro, accel, mag, NAN);
+    const LabanVector3 nanGyro = LabanVector3Make(NAN, 0, 0), infiniteAccel = LabanVector3Make(0, INFINITY, 0);
+    LabanSeedFilterUpdate(&filter, &nanGyro, &accel, &mag, (float)DT);
+    LabanSeedFilterUpdate(&filter, &gyro, &infiniteAccel, &mag, (float)DT);
+    LabanSeedFilterUpdate(&filter, &gyro, &accel, &mag, -1.0f);
+    LabanSeedFilterUpdate(&filter, &gyro, &accel, &mag, NAN);
     CHECK(filter.roll.x[0] == saved.roll.x[0] && filter.heading.x[0] == saved.heading.x[0] &&
           filter.roll.p[0][0] == saved.roll.p[0][0]);
-    LabanSeedFilterUpdate(&filter, gyro, LabanVector3Make(0, 0, 0), LabanVector3Make(0, 0, -40), (float)DT);
+    const LabanVector3 zero = LabanVector3Make(0, 0, 0), vertical = LabanVector3Make(0, 0, -40);
+    LabanSeedFilterUpdate(&filter, &gyro, &zero, &vertical, (float)DT);
     const LabanEuler e = LabanSeedFilterGetEuler(&filter);
     CHECK(isfinite(e.roll) && isfinite(e.pitch) && isfinite(e.heading));
     CHECK(filter.roll.p[0][0] > saved.roll.p[0][0]); /* predicted, not updated */
