@@ -28,26 +28,59 @@ void LabanSeedFilterInitialise(LabanSeedFilter *const filter, const LabanSeedFil
     filter->coefficients.step.dt2 = 0.0f;
     filter->coefficients.step.halfDt2 = 0.0f;
     filter->coefficients.perDt = 0.0f;
-    filter->rates = LabanVector3Make(0.0f, 0.0f, 0.0f);
+    for (size_t i = 0; i < 3; i++) {
+        filter->rates[i] = 0.0f;
+    }
     filter->initialised = false;
     filter->headingStarted = false;
 }
 
-/* Body rate (rad/s) -> roll', pitch', heading' (°/s) at the given roll and pitch (degrees). */
-static LabanVector3 EulerRates(const LabanVector3 *const rate, const float roll, const float pitch) {
-    const float phi = LabanRadiansFromDegrees(roll);
-    const float theta = LabanRadiansFromDegrees(pitch);
-    const float sinPhi = sinf(phi);
-    const float cosPhi = cosf(phi);
-    const float sinTheta = sinf(theta);
-    float cosTheta = cosf(theta);
+/*
+ * sin and cos of an angle in degrees, without libm: the angle is brought within 45° of
+ * a multiple of 90° (exactly: the subtraction of 90° or 180° from a number in the range
+ * where that is exact), and sin and cos of the rest come from Cephes' sinf and cosf
+ * polynomials for [-π/4, π/4] with the factor π/180 folded into their coefficients:
+ * within 1.7 ulp (sin) and 1.2 ulp (cos), as sinf and cosf of the angle in radians are
+ * once the angle's conversion is rounded.
+ */
+static void SinCos(const float degrees, float *const sine, float *const cosine) {
+    const float angle = degrees >= -180.0f && degrees <= 180.0f ? degrees : LabanWrap180(degrees);
+    const float a = LabanAbsolute(angle);
+    const float r = a <= 45.0f ? a : (a <= 135.0f ? a - 90.0f : a - 180.0f); /* within ±45° */
+    const float r2 = r * r;
+    const float s = r * (1.74532924e-2f + r2 * (-8.86095506e-7f + r2 * (1.34941173e-11f + r2 * -9.62757037e-17f)));
+    const float c = 1.0f + r2 * (-1.52308712e-4f + r2 * (3.86632193e-9f + r2 * (-3.92538751e-14f + r2 * 2.10377130e-19f)));
+    /* sin and cos of a from those of r = a, a - 90° or a - 180°; sin is odd. */
+    float sinA = s;
+    float cosA = c;
+    if (a > 135.0f) {
+        sinA = -s;
+        cosA = -c;
+    } else if (a > 45.0f) {
+        sinA = c;
+        cosA = -s;
+    }
+    *sine = angle < 0.0f ? -sinA : sinA;
+    *cosine = cosA;
+}
+
+/* Body rate (rad/s) -> roll', pitch', heading' (°/s) at the given roll and pitch
+ * (degrees), into rates[3]. */
+static void EulerRates(float *const rates, const LabanVector3 *const rate, const float roll, const float pitch) {
+    float sinPhi;
+    float cosPhi;
+    float sinTheta;
+    float cosTheta;
+    SinCos(roll, &sinPhi, &cosPhi);
+    SinCos(pitch, &sinTheta, &cosTheta);
     if (LabanAbsolute(cosTheta) < MINIMUM_COS_PITCH) {
         cosTheta = cosTheta < 0.0f ? -MINIMUM_COS_PITCH : MINIMUM_COS_PITCH;
     }
-    const float vertical = sinPhi * rate->y + cosPhi * rate->z; /* (sin φ ωy + cos φ ωz) */
-    const LabanVector3 euler = {rate->x + vertical * sinTheta / cosTheta, cosPhi * rate->y - sinPhi * rate->z,
-                                -vertical / cosTheta};
-    return LabanVector3Scale(euler, LABAN_DEGREES_PER_RADIAN);
+    /* (sin φ ωy + cos φ ωz) / cos θ, one division for roll' and heading'. */
+    const float vertical = (sinPhi * rate->y + cosPhi * rate->z) / cosTheta;
+    rates[0] = (rate->x + vertical * sinTheta) * LABAN_DEGREES_PER_RADIAN;
+    rates[1] = (cosPhi * rate->y - sinPhi * rate->z) * LABAN_DEGREES_PER_RADIAN;
+    rates[2] = -vertical * LABAN_DEGREES_PER_RADIAN;
 }
 
 /* A measurement moved by whole turns to within ±180° of the estimate. */
@@ -100,21 +133,25 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
         if (!hasTilt) {
             return;
         }
-        filter->rates = EulerRates(gyroscope, tilt.roll, tilt.pitch);
-        Start(&filter->roll, tilt.roll, filter->rates.x);
-        Start(&filter->pitch, tilt.pitch, filter->rates.y);
+        EulerRates(filter->rates, gyroscope, tilt.roll, tilt.pitch);
+        Start(&filter->roll, tilt.roll, filter->rates[0]);
+        Start(&filter->pitch, tilt.pitch, filter->rates[1]);
         filter->initialised = true;
     } else {
         /* The gyroscope: the Euler rates at the estimate, their change as the control,
          * and every filter's prediction. */
         LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
-        const LabanVector3 rates = EulerRates(gyroscope, roll, filter->pitch.x[0]);
-        const LabanVector3 u = LabanVector3Scale(LabanVector3Subtract(rates, filter->rates), c->perDt);
-        filter->rates = rates;
-        (void)LabanKalman2PredictStep(&filter->roll, u.x, &c->step);
-        (void)LabanKalman2PredictStep(&filter->pitch, u.y, &c->step);
+        float rates[3];
+        float u[3];
+        EulerRates(rates, gyroscope, roll, filter->pitch.x[0]);
+        for (size_t i = 0; i < 3; i++) {
+            u[i] = (rates[i] - filter->rates[i]) * c->perDt;
+            filter->rates[i] = rates[i];
+        }
+        (void)LabanKalman2PredictStep(&filter->roll, u[0], &c->step);
+        (void)LabanKalman2PredictStep(&filter->pitch, u[1], &c->step);
         if (filter->headingStarted) {
-            (void)LabanKalman2PredictStep(&filter->heading, u.z, &c->step);
+            (void)LabanKalman2PredictStep(&filter->heading, u[2], &c->step);
         }
         /* The accelerometer: roll and pitch measured, their filters updated. */
         LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
@@ -133,7 +170,7 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
         (void)LabanKalman2Update(&filter->heading, hasHeading ? Near(measured, heading) : missing);
         filter->heading.x[0] = LabanWrap360(filter->heading.x[0]);
     } else if (hasHeading) {
-        Start(&filter->heading, measured, filter->rates.z);
+        Start(&filter->heading, measured, filter->rates[2]);
         filter->headingStarted = true;
     }
     LABAN_STAGE(LABAN_STAGE_UPDATE);

@@ -84,7 +84,7 @@ typedef struct {
     LabanKalman2 roll;    /**< degrees, °/s */
     LabanKalman2 pitch;   /**< degrees, °/s */
     LabanKalman2 heading; /**< degrees, °/s */
-    LabanVector3 rates;   /**< roll', pitch', heading' of the previous sample, °/s */
+    float rates[3];       /**< roll', pitch', heading' of the previous sample, °/s */
     bool initialised;     /**< roll and pitch have started */
     bool headingStarted;  /**< heading has started (first magnetometer sample) */
 } LabanSeedFilter;

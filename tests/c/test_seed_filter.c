@@ -132,6 +132,43 @@ static void TestFrames(void) {
     }
 }
 
+/* Tilted (roll and pitch in every quadrant of the Euler-rate mapping's sines and
+ * cosines) and turning about the vertical at 20 °/s with no field after the first: the
+ * mapping must give heading' = -20 °/s and roll' = pitch' = 0 (the body rate is the
+ * vertical's, (-sin θ, sin φ cos θ, cos φ cos θ)·Ω), so the heading is the integral of
+ * the gyroscope and roll and pitch stay where the accelerometer puts them. */
+static void TestTurnWhileTilted(void) {
+    const double cases[][2] = {{30, -20}, {150, 60}, {-100, 35}, {-170, -75}, {5, 85}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const double roll = cases[i][0] * PI / 180, pitch = cases[i][1] * PI / 180, turn = 20 * PI / 180;
+        const double sr = sin(roll), cr = cos(roll), sp = sin(pitch), cp = cos(pitch);
+        const LabanVector3 gyro = LabanVector3Make((float)(-sp * turn), (float)(sr * cp * turn), (float)(cr * cp * turn));
+        const LabanVector3 accel = LabanVector3Make((float)(-sp * 9.81), (float)(sr * cp * 9.81), (float)(cr * cp * 9.81));
+        /* The field (20, 0, -40) µT in NWU at heading 0, seen in the body: Rx(φ)ᵀ Ry(θ)ᵀ. */
+        const double nx = 20 * cp + 40 * sp, nz = 20 * sp - 40 * cp;
+        const LabanVector3 field = LabanVector3Make((float)nx, (float)(sr * nz), (float)(cr * nz));
+        LabanSeedFilter filter;
+        LabanSeedFilterInitialise(&filter, &LabanSeedFilterDefaultSettings);
+        double worstRoll = 0, worstPitch = 0, worstHeading = 0;
+        for (int k = 0; k < 400; k++) {
+            LabanSeedFilterUpdate(&filter, &gyro, &accel, k == 0 ? &field : NULL, (float)DT);
+            const LabanEuler e = LabanSeedFilterGetEuler(&filter);
+            worstRoll = fmax(worstRoll, fabs(LabanTestAngleDifference(e.roll, cases[i][0])));
+            worstPitch = fmax(worstPitch, fabs(e.pitch - cases[i][1]));
+            worstHeading = fmax(worstHeading, fabs(LabanTestAngleDifference(e.heading, -20 * k * DT)));
+        }
+        /* float32 rounding only: the heading adds 0.1° per step to a state near 360°
+         * (ulp 3e-5°), 400 times; the roll state's ulp at 150° (1.5e-5°) reaches the
+         * rate through the gain K2 ~ 1/s. */
+        CHECK_NEAR(worstRoll, 0, 1e-4);
+        CHECK_NEAR(worstPitch, 0, 1e-4);
+        CHECK_NEAR(worstHeading, 0, 5e-3);
+        CHECK_NEAR(filter.heading.x[1], -20, 1e-4);
+        CHECK_NEAR(filter.roll.x[1], 0, 5e-3);
+        CHECK_NEAR(filter.pitch.x[1], 0, 1e-4);
+    }
+}
+
 /* NaN rows and a bad dt leave the state as it was; a zero accelerometer or a field
  * along gravity is a prediction-only step. */
 static void TestBadSamples(void) {
@@ -161,6 +198,7 @@ int main(void) {
     TestRollAgainstMatrixForm();
     TestHeadingWrap();
     TestFrames();
+    TestTurnWhileTilted();
     TestBadSamples();
     return LabanTestFinish("test_seed_filter");
 }
