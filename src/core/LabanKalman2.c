@@ -39,14 +39,21 @@ bool LabanKalman2StepMake(LabanKalman2Step *const step, const float dt) {
     return true;
 }
 
-bool LabanKalman2PredictStep(LabanKalman2 *const filter, const float u, const LabanKalman2Step *const step) {
+bool LabanKalman2PredictState(float state[2], const float u, const LabanKalman2Step *const step) {
     if (!isfinite(u)) {
         return false;
     }
     const float dt = step->dt;
-    filter->x[0] = filter->x[0] + dt * filter->x[1] + step->halfDt2 * u;
-    filter->x[1] = filter->x[1] + dt * u;
+    state[0] = state[0] + dt * state[1] + step->halfDt2 * u;
+    state[1] = state[1] + dt * u;
+    return true;
+}
 
+bool LabanKalman2PredictStep(LabanKalman2 *const filter, const float u, const LabanKalman2Step *const step) {
+    if (!LabanKalman2PredictState(filter->x, u, step)) {
+        return false;
+    }
+    const float dt = step->dt;
     const float p11 = filter->p[0][0];
     const float p12 = filter->p[0][1];
     const float p21 = filter->p[1][0];
@@ -61,7 +68,7 @@ bool LabanKalman2PredictStep(LabanKalman2 *const filter, const float u, const La
 
 bool LabanKalman2Predict(LabanKalman2 *const filter, const float u, const float dt) {
     LabanKalman2Step step;
-    return isfinite(u) && LabanKalman2StepMake(&step, dt) && LabanKalman2PredictStep(filter, u, &step);
+    return LabanKalman2StepMake(&step, dt) && LabanKalman2PredictStep(filter, u, &step);
 }
 
 LabanKalman2Diagnostics LabanKalman2Update(LabanKalman2 *const filter, const float z) {
@@ -75,7 +82,6 @@ LabanKalman2Diagnostics LabanKalman2Update(LabanKalman2 *const filter, const flo
     if (!isfinite(z)) {
         return diagnostics;
     }
-    diagnostics.innovation = z - filter->x[0];
     diagnostics.updated = true;
     /* P11 + R = 0 only when both the prediction and the measurement claim certainty;
      * the gain is then left at 0 (keep the prediction). So is a sum below FLT_MIN,
@@ -91,13 +97,22 @@ LabanKalman2Diagnostics LabanKalman2Update(LabanKalman2 *const filter, const flo
         oneMinusK1 = r * inverse;
     }
     const float k2 = diagnostics.gain[1];
-    filter->x[0] += diagnostics.gain[0] * diagnostics.innovation;
-    filter->x[1] += k2 * diagnostics.innovation;
+    diagnostics.innovation = LabanKalman2UpdateState(filter->x, z, diagnostics.gain);
     filter->p[0][0] = oneMinusK1 * p11;
     filter->p[0][1] = oneMinusK1 * p12;
     filter->p[1][0] = oneMinusK1 * p21;
     filter->p[1][1] = p22 - k2 * p12;
     return diagnostics;
+}
+
+float LabanKalman2UpdateState(float state[2], const float z, const float gain[2]) {
+    if (!isfinite(z)) {
+        return 0.0f;
+    }
+    const float innovation = z - state[0];
+    state[0] += gain[0] * innovation;
+    state[1] += gain[1] * innovation;
+    return innovation;
 }
 
 void LabanKalman2GetState(const LabanKalman2 *const filter, float state[2]) {

@@ -119,6 +119,30 @@ bool LabanKalman2PredictStep(LabanKalman2 *filter, float u, const LabanKalman2St
 /** Update with a position measurement z; a non-finite z means "no measurement". */
 LabanKalman2Diagnostics LabanKalman2Update(LabanKalman2 *filter, float z);
 
+/*
+ * States that share a covariance. P and K do not depend on the states or the
+ * measurements' values: filters with the same settings and initial covariance, predicted
+ * over the same steps and updated at the same times, have the same P and K at every
+ * step. One full filter then carries the covariance, and the others need only their
+ * states moved, with its step and its gain: the same numbers as full filters, without
+ * the covariance's arithmetic repeated.
+ */
+
+/**
+ * The prediction of a state [position, velocity] alone, as LabanKalman2PredictStep moves
+ * it: x1 <- x1 + dt·x2 + dt²/2·u, x2 <- x2 + dt·u. Returns false and changes nothing
+ * when u is not finite.
+ */
+bool LabanKalman2PredictState(float state[2], float u, const LabanKalman2Step *step);
+
+/**
+ * The update of a state [position, velocity] alone with a position measurement z and
+ * the gain (K1, K2) of the covariance's filter's update at the same step
+ * (LabanKalman2Diagnostics.gain): x += K·(z - x1), as LabanKalman2Update moves it.
+ * Returns the innovation z - x1; a non-finite z changes nothing.
+ */
+float LabanKalman2UpdateState(float state[2], float z, const float gain[2]);
+
 /** Position and velocity. */
 void LabanKalman2GetState(const LabanKalman2 *filter, float state[2]);
 

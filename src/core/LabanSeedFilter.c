@@ -4,6 +4,8 @@
  */
 #include "LabanSeedFilter.h"
 
+#include <string.h>
+
 #include "LabanAttitude.h"
 #include "LabanConfig.h"
 
@@ -33,6 +35,7 @@ void LabanSeedFilterInitialise(LabanSeedFilter *const filter, const LabanSeedFil
     }
     filter->initialised = false;
     filter->headingStarted = false;
+    filter->tiltShared = true;
 }
 
 /*
@@ -136,6 +139,7 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
         EulerRates(filter->rates, gyroscope, tilt.roll, tilt.pitch);
         Start(&filter->roll, tilt.roll, filter->rates[0]);
         Start(&filter->pitch, tilt.pitch, filter->rates[1]);
+        filter->tiltShared = true; /* the same covariance */
         filter->initialised = true;
     } else {
         /* The gyroscope: the Euler rates at the estimate, their change as the control,
@@ -148,16 +152,32 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
             u[i] = (rates[i] - filter->rates[i]) * c->perDt;
             filter->rates[i] = rates[i];
         }
+        /* Roll and pitch share their covariance (LabanKalman2.h) while both are predicted:
+         * the roll filter carries it, the pitch state moves with its step and gain. */
+        if (isfinite(u[0]) != isfinite(u[1])) {
+            filter->tiltShared = false; /* one refused prediction: their covariances part */
+        }
         (void)LabanKalman2PredictStep(&filter->roll, u[0], &c->step);
-        (void)LabanKalman2PredictStep(&filter->pitch, u[1], &c->step);
+        if (filter->tiltShared) {
+            (void)LabanKalman2PredictState(filter->pitch.x, u[1], &c->step);
+        } else {
+            (void)LabanKalman2PredictStep(&filter->pitch, u[1], &c->step);
+        }
         if (filter->headingStarted) {
             (void)LabanKalman2PredictStep(&filter->heading, u[2], &c->step);
         }
         /* The accelerometer: roll and pitch measured, their filters updated. */
         LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
         hasTilt = LabanAttitudeRollPitch(*accelerometer, &tilt) == LABAN_ATTITUDE_OK;
-        (void)LabanKalman2Update(&filter->roll, hasTilt ? Near(tilt.roll, roll) : missing);
-        (void)LabanKalman2Update(&filter->pitch, hasTilt ? tilt.pitch : missing);
+        const LabanKalman2Diagnostics rollUpdate =
+            LabanKalman2Update(&filter->roll, hasTilt ? Near(tilt.roll, roll) : missing);
+        const float pitch = hasTilt ? tilt.pitch : missing;
+        if (filter->tiltShared) {
+            (void)LabanKalman2UpdateState(filter->pitch.x, pitch, rollUpdate.gain);
+            memcpy(filter->pitch.p, filter->roll.p, sizeof filter->pitch.p);
+        } else {
+            (void)LabanKalman2Update(&filter->pitch, pitch);
+        }
         filter->roll.x[0] = LabanWrap180(filter->roll.x[0]);
     }
     /* The magnetometer: the heading measured, its filter updated (or started). */

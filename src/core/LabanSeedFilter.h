@@ -16,8 +16,12 @@
  *    so that the innovation z - angle is wrapped into ±180°, and the angle is kept in
  *    [-180, 180) (roll) or [0, 360) (heading) afterwards.
  *
+ * Roll and pitch have the same noise, steps and measurement times, so their filters
+ * have the same covariance and gain at every step (LabanKalman2.h): it is computed
+ * once, for roll, and pitch moves its state with roll's gain.
+ *
  * Process noise is given as densities so that the filter behaves the same at any
- * rate: q1 = angleNoise²·Δt, q2 = rateNoise²·Δt. Defaults (derived from the
+ * rate: q1 = angleNoise²·Δt, q2 = rateNoise²·Δt (derived once for each new Δt). Defaults (derived from the
  * MPU6050 and HMC5883L datasheets, at the seed's settings):
  *  - angleNoise 0.005 °/√s: the gyroscope's rate noise density (0.005 °/s/√Hz), the
  *    angle random walk of integrating it;
@@ -87,6 +91,7 @@ typedef struct {
     float rates[3];       /**< roll', pitch', heading' of the previous sample, °/s */
     bool initialised;     /**< roll and pitch have started */
     bool headingStarted;  /**< heading has started (first magnetometer sample) */
+    bool tiltShared;      /**< pitch's covariance is roll's (computed once, copied) */
 } LabanSeedFilter;
 
 /** Initialises (or resets) the estimator. */

@@ -1,6 +1,8 @@
 /* kalman2 against an independent general matrix-form Kalman filter in double
  * precision (x = A x + B u, P = A P Aᵀ + Q, K = P Hᵀ (H P Hᵀ + R)⁻¹, x += K (z - H x),
  * P = (I - K H) P) on seeded random sequences, and the seed's notes on R and Q. */
+#include <string.h>
+
 #include "LabanKalman2.h"
 #include "LabanTest.h"
 #include "ReferenceKalman.h"
@@ -177,10 +179,48 @@ static void TestRunMatchesStepsAndSplits(void) {
     CHECK(LabanKalman2Run(&scalar, z, u, &step, 0, N, NULL, NULL) == 1);
 }
 
+/* States that share a covariance: a state moved with another filter's step and gain is
+ * the state of a full filter of its own with the same settings and covariance, to the
+ * bit, on random controls, measurements (some missing) and steps. */
+static void TestSharedCovariance(void) {
+    LabanTestRandom random = {77};
+    const float p0[2][2] = {{2, 0.1f}, {0.1f, 3}};
+    LabanKalman2 carrier, own;
+    LabanKalman2Initialise(&carrier, &LabanKalman2DefaultSettings, 1.0f, -2.0f, p0);
+    LabanKalman2Initialise(&own, &LabanKalman2DefaultSettings, -3.0f, 0.5f, p0);
+    float state[2] = {-3.0f, 0.5f};
+    for (int k = 0; k < 500; k++) {
+        LabanKalman2Step step;
+        CHECK(LabanKalman2StepMake(&step, (float)LabanTestUniform(&random, 1e-3, 0.05)));
+        const float u[2] = {(float)LabanTestUniform(&random, -5, 5), (float)LabanTestUniform(&random, -5, 5)};
+        const int measured = LabanTestUniform(&random, 0, 1) > 0.2;
+        const float z[2] = {measured ? (float)LabanTestUniform(&random, -3, 3) : NAN,
+                            measured ? (float)LabanTestUniform(&random, -3, 3) : NAN};
+        CHECK(LabanKalman2PredictStep(&carrier, u[0], &step));
+        CHECK(LabanKalman2PredictState(state, u[1], &step));
+        CHECK(LabanKalman2PredictStep(&own, u[1], &step));
+        const LabanKalman2Diagnostics d = LabanKalman2Update(&carrier, z[0]);
+        const LabanKalman2Diagnostics mine = LabanKalman2Update(&own, z[1]);
+        const float innovation = LabanKalman2UpdateState(state, z[1], d.gain);
+        CHECK(state[0] == own.x[0] && state[1] == own.x[1]);
+        CHECK(!measured || innovation == mine.innovation);
+        CHECK(memcmp(carrier.p, own.p, sizeof own.p) == 0 && d.gain[1] == mine.gain[1]);
+    }
+    /* A refused prediction or a missing measurement leaves the state alone. */
+    const float saved[2] = {state[0], state[1]};
+    LabanKalman2Step step;
+    CHECK(LabanKalman2StepMake(&step, 0.01f));
+    const float gain[2] = {0.5f, 0.5f};
+    CHECK(!LabanKalman2PredictState(state, NAN, &step));
+    (void)LabanKalman2UpdateState(state, NAN, gain);
+    CHECK(state[0] == saved[0] && state[1] == saved[1]);
+}
+
 int main(void) {
     TestAgainstMatrixForm();
     TestSeedNotes();
     TestPredictionAndBadInput();
     TestRunMatchesStepsAndSplits();
+    TestSharedCovariance();
     return LabanTestFinish("test_kalman2");
 }

@@ -1,5 +1,8 @@
 /* The seed's estimator (LabanSeedFilter): its kalman2 use against a matrix-form Kalman
  * filter in double (ReferenceKalman.h), heading wrap-around, frames, and bad samples. */
+#include <string.h>
+
+#include "LabanAttitude.h"
 #include "LabanSeedFilter.h"
 #include "LabanTest.h"
 #include "ReferenceKalman.h"
@@ -194,11 +197,38 @@ static void TestBadSamples(void) {
     CHECK_NEAR(e.roll, atan2(1, 9.7) * 180 / PI + 0.01 * DT * 180 / PI, 0.02);
 }
 
+/* Roll and pitch share one covariance (computed for roll, copied to pitch) while both
+ * are predicted; a prediction refused for one of them alone (an absurd but finite rate,
+ * whose change per dt overflows) parts them, and pitch then runs as a filter of its own. */
+static void TestSharedTiltCovariance(void) {
+    LabanSeedFilter filter;
+    LabanSeedFilterInitialise(&filter, &LabanSeedFilterDefaultSettings);
+    const LabanVector3 gyro = LabanVector3Make(0.01f, 0.002f, 0), accel = LabanVector3Make(0, 1, 9.7f);
+    for (int k = 0; k < 200; k++) LabanSeedFilterUpdate(&filter, &gyro, &accel, NULL, (float)DT);
+    CHECK(filter.tiltShared && memcmp(filter.pitch.p, filter.roll.p, sizeof filter.roll.p) == 0);
+    /* Pitch as a kalman2 filter of its own on what this sample gives it. */
+    LabanKalman2 pitch = filter.pitch;
+    const LabanVector3 spin = LabanVector3Make(1e36f, 0, 0);
+    LabanRollPitch tilt;
+    CHECK(LabanAttitudeRollPitch(accel, &tilt) == LABAN_ATTITUDE_OK);
+    const float pitchRate = 0.0f; /* pitch' = cos φ ωy - sin φ ωz of `spin`, °/s */
+    CHECK(LabanKalman2Predict(&pitch, (pitchRate - filter.rates[1]) / (float)DT, (float)DT));
+    (void)LabanKalman2Update(&pitch, tilt.pitch);
+    const float roll[2][2] = {{filter.roll.p[0][0], filter.roll.p[0][1]}, {filter.roll.p[1][0], filter.roll.p[1][1]}};
+    LabanSeedFilterUpdate(&filter, &spin, &accel, NULL, (float)DT);
+    CHECK(!filter.tiltShared);
+    CHECK_NEAR(filter.pitch.x[0], pitch.x[0], 1e-6);
+    CHECK_NEAR(filter.pitch.p[0][0], pitch.p[0][0], 1e-9);
+    CHECK(filter.roll.p[0][0] < roll[0][0]); /* roll: updated, not predicted */
+    CHECK(filter.pitch.p[0][0] != filter.roll.p[0][0]);
+}
+
 int main(void) {
     TestRollAgainstMatrixForm();
     TestHeadingWrap();
     TestFrames();
     TestTurnWhileTilted();
+    TestSharedTiltCovariance();
     TestBadSamples();
     return LabanTestFinish("test_seed_filter");
 }
