@@ -4,58 +4,125 @@
  */
 #include "LabanAttitude.h"
 
+#include <float.h>
+
+#include "LabanVector.h"
+
+/*
+ * atan2(y, x) in degrees, [-180, 180], as C's atan2 gives in every quadrant and for
+ * signed zeros, without libm: the octant by symmetry, within it t = the smaller of
+ * |y|, |x| over the larger, above tan(π/8) moved by 45° as (t - 1)/(t + 1) (one division
+ * either way), and Cephes' atanf polynomial for |t| <= tan(π/8) with the factor 180/π
+ * folded into its coefficients. Within 2.4 ulp of the result in degrees (atan2f and a
+ * product by 180/π: within 3.9).
+ */
+static float Atan2Degrees(const float y, const float x) {
+    const float ay = fabsf(y);
+    const float ax = fabsf(x);
+    const bool swap = ay > ax;
+    const float smaller = swap ? ax : ay;
+    const float larger = swap ? ay : ax;
+    float a = 0.0f;
+    if (larger > 0.0f) {
+        float base = 0.0f;
+        float numerator = smaller;
+        float denominator = larger;
+        if (smaller > 0.414213562f * larger) {
+            base = 45.0f;
+            numerator = smaller - larger;
+            denominator = smaller + larger;
+        }
+        const float t = numerator / denominator;
+        const float z = t * t;
+        a = base + t * (57.2957802f + z * (-19.0983734f + z * (11.4463854f + z * (-7.95132828f + z * 4.61445570f))));
+    }
+    if (swap) {
+        a = 90.0f - a;
+    }
+    if (signbit(x)) {
+        a = 180.0f - a;
+    }
+    return signbit(y) ? -a : a;
+}
+
+/* True for a square norm that a vector with an angle has: positive and finite (false
+ * for zero, NaN and infinite vectors, and for those whose square overflows). */
+static bool Usable(const float norm2) { return norm2 > 0.0f && norm2 <= FLT_MAX; }
+
 LabanAttitudeStatus LabanAttitudeRollPitch(const LabanVector3 accelerometer, LabanRollPitch *const rollPitch) {
-    LabanVector3 up;
-    if (!LabanVector3Normalise(accelerometer, &up)) {
+    /* atan2 takes the vector as it is: no unit vector needed. */
+    const float across2 = accelerometer.y * accelerometer.y + accelerometer.z * accelerometer.z;
+    if (!Usable(accelerometer.x * accelerometer.x + across2)) {
         return LABAN_ATTITUDE_INVALID_ACCELEROMETER;
     }
-    const float roll = LabanDegreesFromRadians(atan2f(up.y, up.z));
-    rollPitch->roll = roll >= 180.0f ? roll - 360.0f : roll; /* atan2 gives [-pi, pi]: keep [-180, 180) */
-    rollPitch->pitch = LabanDegreesFromRadians(atan2f(-up.x, sqrtf(up.y * up.y + up.z * up.z)));
+    const float roll = Atan2Degrees(accelerometer.y, accelerometer.z);
+    rollPitch->roll = roll >= 180.0f ? roll - 360.0f : roll; /* atan2 gives [-180, 180]: keep [-180, 180) */
+    rollPitch->pitch = Atan2Degrees(-accelerometer.x, sqrtf(across2));
     return LABAN_ATTITUDE_OK;
 }
 
-/* Heading from the north (n) and west (w) directions expressed in the body frame. */
+/* Heading from the x components of the north (n) and west (w) directions in the body
+ * frame, any common positive scale. */
 static float HeadingFromNorthWest(const float northX, const float westX, const float declination) {
-    return LabanWrap360(LabanDegreesFromRadians(atan2f(-westX, northX)) + declination);
+    return LabanWrap360(Atan2Degrees(-westX, northX) + declination);
 }
 
 LabanAttitudeStatus LabanAttitudeHeading(const LabanVector3 accelerometer, const LabanVector3 magnetometer,
                                          const float declination, float *const heading) {
-    LabanVector3 up;
-    LabanVector3 field;
-    if (!LabanVector3Normalise(accelerometer, &up)) {
+    float a[3] = {accelerometer.x, accelerometer.y, accelerometer.z};
+    float m[3] = {magnetometer.x, magnetometer.y, magnetometer.z};
+    float a2 = LabanVectorDot(a, a, 3);
+    float m2 = LabanVectorDot(m, m, 3);
+    if (!Usable(a2)) {
         return LABAN_ATTITUDE_INVALID_ACCELEROMETER;
     }
-    if (!LabanVector3Normalise(magnetometer, &field)) {
+    if (!Usable(m2)) {
         return LABAN_ATTITUDE_INVALID_MAGNETOMETER;
     }
     if (!isfinite(declination)) {
         return LABAN_ATTITUDE_INVALID_DECLINATION;
     }
-    const LabanVector3 north = LabanVector3Subtract(field, LabanVector3Scale(up, LabanVector3Dot(field, up)));
-    if (LabanVector3Norm(north) < LABAN_ATTITUDE_MIN_HORIZONTAL_FRACTION) {
+    /* The products below reach |a|²|m|² (1e30 here): beyond, or far below, the unit
+     * vectors take the vectors' place. */
+    if (!(a2 * m2 >= 1e-30f && a2 * m2 <= 1e30f)) {
+        const float toUnit[2] = {1.0f / sqrtf(a2), 1.0f / sqrtf(m2)};
+        for (size_t i = 0; i < 3; i++) {
+            a[i] *= toUnit[0];
+            m[i] *= toUnit[1];
+        }
+        a2 = LabanVectorDot(a, a, 3);
+        m2 = LabanVectorDot(m, m, 3);
+    }
+    /* With u = a/|a| and f = m/|m|: west = u × f and north = f - (f·u)u = west × u, so
+     * |north| = |west| = |a × m| / (|a||m|); times |a|²|m| (a positive scale, which atan2
+     * ignores) the x components of north and west are ((a × m) × a)_x and |a| (a × m)_x. */
+    float west[3];
+    LabanVectorCross(west, a, m);
+    const float fraction = LABAN_ATTITUDE_MIN_HORIZONTAL_FRACTION;
+    if (LabanVectorDot(west, west, 3) < fraction * fraction * a2 * m2) {
         return LABAN_ATTITUDE_FIELD_ALONG_GRAVITY;
     }
-    const LabanVector3 west = LabanVector3Cross(up, field);
-    *heading = HeadingFromNorthWest(north.x, west.x, declination);
+    const float northX = west[1] * a[2] - west[2] * a[1];
+    *heading = HeadingFromNorthWest(northX, sqrtf(a2) * west[0], declination);
     return LABAN_ATTITUDE_OK;
 }
 
 LabanAttitudeStatus LabanAttitudeLevelHeading(const LabanVector3 magnetometer, const float declination,
                                               float *const heading) {
-    LabanVector3 field;
-    if (!LabanVector3Normalise(magnetometer, &field)) {
+    const float horizontal2 = magnetometer.x * magnetometer.x + magnetometer.y * magnetometer.y;
+    const float norm2 = horizontal2 + magnetometer.z * magnetometer.z;
+    if (!Usable(norm2)) {
         return LABAN_ATTITUDE_INVALID_MAGNETOMETER;
     }
     if (!isfinite(declination)) {
         return LABAN_ATTITUDE_INVALID_DECLINATION;
     }
-    if (sqrtf(field.x * field.x + field.y * field.y) < LABAN_ATTITUDE_MIN_HORIZONTAL_FRACTION) {
+    const float fraction = LABAN_ATTITUDE_MIN_HORIZONTAL_FRACTION;
+    if (horizontal2 < fraction * fraction * norm2) {
         return LABAN_ATTITUDE_FIELD_ALONG_GRAVITY;
     }
     /* Level: up = +Z, so north = (Mx, My, 0) and west = (-My, Mx, 0). */
-    *heading = HeadingFromNorthWest(field.x, -field.y, declination);
+    *heading = HeadingFromNorthWest(magnetometer.x, -magnetometer.y, declination);
     return LABAN_ATTITUDE_OK;
 }
 

@@ -76,9 +76,11 @@ static void TestGrid(void) {
     }
     printf("grid: worst heading error %.2e deg, roll %.2e deg, pitch %.2e deg\n", worstHeading, worstRoll,
            worstPitch);
-    CHECK(worstHeading < 0.01);
-    CHECK(worstRoll < 0.01);
-    CHECK(worstPitch < 0.01);
+    /* float32 inputs (a relative rounding of 6e-8) seen through up to 80° of tilt: 1e-5°
+     * for the heading, a few 1e-6° for roll and pitch. */
+    CHECK(worstHeading < 5e-5);
+    CHECK(worstRoll < 1e-5);
+    CHECK(worstPitch < 1e-5);
 }
 
 static void TestFullRangeRoll(void) {
@@ -181,10 +183,17 @@ static void TestDegenerateInput(void) {
     CHECK(LabanAttitudeLevelHeading(LabanVector3Make(0, 0, 50), 0, &heading) == LABAN_ATTITUDE_FIELD_ALONG_GRAVITY);
     CHECK(LabanAttitudeLevelHeading(LabanVector3Make(0, 0, 0), 0, &heading) == LABAN_ATTITUDE_INVALID_MAGNETOMETER);
     CHECK(heading == 123.0f);
-    /* Tiny but valid vectors still work (only direction matters). */
+    /* Tiny and huge but valid vectors give the same heading (only direction matters). */
+    float normal = -1.0f;
+    CHECK(LabanAttitudeHeading(acc, mag, 0, &normal) == LABAN_ATTITUDE_OK);
     CHECK(LabanAttitudeHeading(LabanVector3Scale(acc, 1e-20f), LabanVector3Scale(mag, 1e-20f), 0, &heading) ==
           LABAN_ATTITUDE_OK);
-    CHECK(isfinite(heading));
+    CHECK_NEAR(heading, normal, 1e-4);
+    CHECK(LabanAttitudeHeading(LabanVector3Scale(acc, 1e15f), LabanVector3Scale(mag, 1e15f), 0, &heading) ==
+          LABAN_ATTITUDE_OK);
+    CHECK_NEAR(heading, normal, 1e-4);
+    CHECK(LabanAttitudeRollPitch(LabanVector3Scale(LabanVector3Make(1, 2, 9), 1e18f), &angles) == LABAN_ATTITUDE_OK);
+    CHECK_NEAR(angles.pitch, atan2(-1, sqrt(85)) * 180 / kPi, 1e-5);
 
     /* Batch: invalid rows are 0 with their status; valid rows match the single call. */
     const float accRows[6] = {0, 0, 9.8f, 0, 0, 0};
