@@ -18,52 +18,65 @@ const LabanSeedFilterSettings LabanSeedFilterDefaultSettings = {
 /** Smallest |cos pitch| used in the Euler-rate mapping (pitch within 89.4° of ±90°). */
 #define MINIMUM_COS_PITCH 0.01f
 
+/* One angle's process noise for dt (s) from its densities: q1 = angleNoise²·dt,
+ * q2 = rateNoise²·dt; r as set. */
+static void SetNoise(LabanKalman2 *const filter, const LabanSeedFilterNoise *const noise, const float dt) {
+    const LabanKalman2Settings settings = {noise->angleNoise * noise->angleNoise * dt,
+                                           noise->rateNoise * noise->rateNoise * dt, noise->r};
+    LabanKalman2SetSettings(filter, &settings);
+}
+
 void LabanSeedFilterInitialise(LabanSeedFilter *const filter, const LabanSeedFilterSettings *const settings) {
-    const float zero[2][2] = {{0.0f, 0.0f}, {0.0f, 0.0f}};
-    const LabanKalman2Settings tilt = {0.0f, 0.0f, settings->tilt.r};
-    const LabanKalman2Settings heading = {0.0f, 0.0f, settings->heading.r};
+    memset(filter, 0, sizeof *filter);
     filter->settings = *settings;
-    LabanKalman2Initialise(&filter->roll, &tilt, 0.0f, 0.0f, zero);
-    LabanKalman2Initialise(&filter->pitch, &tilt, 0.0f, 0.0f, zero);
-    LabanKalman2Initialise(&filter->heading, &heading, 0.0f, 0.0f, zero);
+    SetNoise(&filter->roll, &settings->tilt, 0.0f);
+    SetNoise(&filter->pitch, &settings->tilt, 0.0f);
+    SetNoise(&filter->heading, &settings->heading, 0.0f);
     filter->coefficients.step.dt = NAN; /* no dt yet: the first update derives the rest */
-    filter->coefficients.step.dt2 = 0.0f;
-    filter->coefficients.step.halfDt2 = 0.0f;
-    filter->coefficients.perDt = 0.0f;
-    for (size_t i = 0; i < 3; i++) {
-        filter->rates[i] = 0.0f;
-    }
-    filter->initialised = false;
-    filter->headingStarted = false;
     filter->tiltShared = true;
+}
+
+/* An angle in degrees moved by whole turns into [low, low + 360°), low -180° or 0°: as
+ * LabanWrap180 and LabanWrap360, but an angle already there (the usual case) is
+ * returned as it is, without the rounding of adding and taking away 180°. */
+static float IntoTurn(const float degrees, const float low) {
+    if (degrees >= low && degrees < low + 360.0f) {
+        return degrees;
+    }
+    return LabanWrap360(degrees - low) + low;
 }
 
 /*
  * sin and cos of an angle in degrees, without libm: the angle is brought within 45° of
  * a multiple of 90° (exactly: the subtraction of 90° or 180° from a number in the range
- * where that is exact), and sin and cos of the rest come from Cephes' sinf and cosf
- * polynomials for [-π/4, π/4] with the factor π/180 folded into their coefficients:
- * within 1.7 ulp (sin) and 1.2 ulp (cos), as sinf and cosf of the angle in radians are
- * once the angle's conversion is rounded.
+ * where that is exact); sin of the rest comes from Cephes' sinf polynomial for
+ * [-π/4, π/4] with the factor π/180 folded into its coefficients, cos as sqrt(1 - sin²).
+ * Within 1.7 ulp (sin) and 2.3 ulp (cos), where sinf and cosf of the angle in radians
+ * are within 1.6 and 1.3 once the angle's conversion is rounded.
  */
 static void SinCos(const float degrees, float *const sine, float *const cosine) {
-    const float angle = degrees >= -180.0f && degrees <= 180.0f ? degrees : LabanWrap180(degrees);
-    const float a = LabanAbsolute(angle);
-    const float r = a <= 45.0f ? a : (a <= 135.0f ? a - 90.0f : a - 180.0f); /* within ±45° */
+    const float angle = IntoTurn(degrees, -180.0f);
+    const float a = fabsf(angle); /* sin is odd, cos even: the angle's sign goes to sin at the end */
+    float r = a; /* within ±45° of a = 90°·quadrant */
+    int quadrant = 0;
+    if (a > 45.0f) {
+        quadrant = a > 135.0f ? 2 : 1;
+        r = a - (quadrant == 2 ? 180.0f : 90.0f);
+    }
     const float r2 = r * r;
     const float s = r * (1.74532924e-2f + r2 * (-8.86095506e-7f + r2 * (1.34941173e-11f + r2 * -9.62757037e-17f)));
-    const float c = 1.0f + r2 * (-1.52308712e-4f + r2 * (3.86632193e-9f + r2 * (-3.92538751e-14f + r2 * 2.10377130e-19f)));
-    /* sin and cos of a from those of r = a, a - 90° or a - 180°; sin is odd. */
+    const float c = sqrtf(1.0f - s * s); /* |r| <= 45°: 1 - s² >= 1/2, no cancellation */
+    /* sin(r + 90°) = cos r, cos(r + 90°) = -sin r; sin(r + 180°) = -sin r, cos(r + 180°) = -cos r. */
     float sinA = s;
     float cosA = c;
-    if (a > 135.0f) {
-        sinA = -s;
-        cosA = -c;
-    } else if (a > 45.0f) {
+    if (quadrant == 1) {
         sinA = c;
         cosA = -s;
+    } else if (quadrant == 2) {
+        sinA = -s;
+        cosA = -c;
     }
-    *sine = angle < 0.0f ? -sinA : sinA;
+    *sine = signbit(angle) ? -sinA : sinA;
     *cosine = cosA;
 }
 
@@ -86,17 +99,12 @@ static void EulerRates(float *const rates, const LabanVector3 *const rate, const
     rates[2] = -vertical * LABAN_DEGREES_PER_RADIAN;
 }
 
+/* True when the three components are finite. */
+static bool Finite(const LabanVector3 *const v) { return isfinite(v->x) && isfinite(v->y) && isfinite(v->z); }
+
 /* A measurement moved by whole turns to within ±180° of the estimate. */
 static float Near(const float measurement, const float estimate) {
-    return estimate + LabanWrap180(measurement - estimate);
-}
-
-/* One angle's process noise for dt (s) from its densities: q1 = angleNoise²·dt,
- * q2 = rateNoise²·dt; r as set. */
-static void SetNoise(LabanKalman2 *const filter, const LabanSeedFilterNoise *const noise, const float dt) {
-    const LabanKalman2Settings settings = {noise->angleNoise * noise->angleNoise * dt,
-                                           noise->rateNoise * noise->rateNoise * dt, noise->r};
-    LabanKalman2SetSettings(filter, &settings);
+    return estimate + IntoTurn(measurement - estimate, -180.0f);
 }
 
 /* Starts one angle's filter at a measurement, rate as given, with the measurement's
@@ -110,7 +118,7 @@ static void Start(LabanKalman2 *const filter, const float angle, const float rat
 void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *const gyroscope,
                            const LabanVector3 *const accelerometer, const LabanVector3 *const magnetometer,
                            const float dt) {
-    if (!LabanVector3IsFinite(*gyroscope) || !LabanVector3IsFinite(*accelerometer) || !isfinite(dt) || dt < 0.0f) {
+    if (!Finite(gyroscope) || !Finite(accelerometer) || !isfinite(dt) || dt < 0.0f) {
         return;
     }
     const LabanSeedFilterSettings *const s = &filter->settings;
@@ -128,30 +136,30 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
      * ±180° of these. */
     const float roll = filter->roll.x[0];
     const float heading = filter->heading.x[0];
+    LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
     LabanRollPitch tilt;
-    bool hasTilt;
-    if (!filter->initialised) {
-        LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
-        hasTilt = LabanAttitudeRollPitch(*accelerometer, &tilt) == LABAN_ATTITUDE_OK;
-        if (!hasTilt) {
-            return;
-        }
-        EulerRates(filter->rates, gyroscope, tilt.roll, tilt.pitch);
-        Start(&filter->roll, tilt.roll, filter->rates[0]);
-        Start(&filter->pitch, tilt.pitch, filter->rates[1]);
+    const LabanVector3 accel = *accelerometer;
+    const bool hasTilt = LabanAttitudeRollPitch(accel, &tilt) == LABAN_ATTITUDE_OK;
+    const bool started = filter->initialised;
+    if (!started && !hasTilt) {
+        return;
+    }
+    /* The gyroscope: the Euler rates at the estimate (at the first sample, at the
+     * measurement), their change as the control, and every filter's prediction. */
+    LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
+    float rates[3];
+    float u[3];
+    EulerRates(rates, gyroscope, started ? roll : tilt.roll, started ? filter->pitch.x[0] : tilt.pitch);
+    for (size_t i = 0; i < 3; i++) {
+        u[i] = (rates[i] - filter->rates[i]) * c->perDt;
+        filter->rates[i] = rates[i];
+    }
+    if (!started) {
+        Start(&filter->roll, tilt.roll, rates[0]);
+        Start(&filter->pitch, tilt.pitch, rates[1]);
         filter->tiltShared = true; /* the same covariance */
         filter->initialised = true;
     } else {
-        /* The gyroscope: the Euler rates at the estimate, their change as the control,
-         * and every filter's prediction. */
-        LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
-        float rates[3];
-        float u[3];
-        EulerRates(rates, gyroscope, roll, filter->pitch.x[0]);
-        for (size_t i = 0; i < 3; i++) {
-            u[i] = (rates[i] - filter->rates[i]) * c->perDt;
-            filter->rates[i] = rates[i];
-        }
         /* Roll and pitch share their covariance (LabanKalman2.h) while both are predicted:
          * the roll filter carries it, the pitch state moves with its step and gain. */
         if (isfinite(u[0]) != isfinite(u[1])) {
@@ -166,9 +174,8 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
         if (filter->headingStarted) {
             (void)LabanKalman2PredictStep(&filter->heading, u[2], &c->step);
         }
-        /* The accelerometer: roll and pitch measured, their filters updated. */
+        /* The accelerometer's roll and pitch update their filters. */
         LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
-        hasTilt = LabanAttitudeRollPitch(*accelerometer, &tilt) == LABAN_ATTITUDE_OK;
         const LabanKalman2Diagnostics rollUpdate =
             LabanKalman2Update(&filter->roll, hasTilt ? Near(tilt.roll, roll) : missing);
         const float pitch = hasTilt ? tilt.pitch : missing;
@@ -178,19 +185,19 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
         } else {
             (void)LabanKalman2Update(&filter->pitch, pitch);
         }
-        filter->roll.x[0] = LabanWrap180(filter->roll.x[0]);
+        filter->roll.x[0] = IntoTurn(filter->roll.x[0], -180.0f);
     }
     /* The magnetometer: the heading measured, its filter updated (or started). */
     LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
     float measured = NAN;
-    const bool hasHeading = magnetometer != NULL && LabanVector3IsFinite(*magnetometer) &&
-                            LabanAttitudeHeading(*accelerometer, *magnetometer, s->declination, &measured) ==
+    const bool hasHeading = magnetometer != NULL && Finite(magnetometer) &&
+                            LabanAttitudeHeading(accel, *magnetometer, s->declination, &measured) ==
                                 LABAN_ATTITUDE_OK;
     if (filter->headingStarted) {
         (void)LabanKalman2Update(&filter->heading, hasHeading ? Near(measured, heading) : missing);
-        filter->heading.x[0] = LabanWrap360(filter->heading.x[0]);
+        filter->heading.x[0] = IntoTurn(filter->heading.x[0], 0.0f);
     } else if (hasHeading) {
-        Start(&filter->heading, measured, filter->rates[2]);
+        Start(&filter->heading, measured, rates[2]);
         filter->headingStarted = true;
     }
     LABAN_STAGE(LABAN_STAGE_UPDATE);
