@@ -55,7 +55,8 @@ static float IntoTurn(const float degrees, const float low) {
  * are within 1.6 and 1.3 once the angle's conversion is rounded.
  */
 static void SinCos(const float degrees, float *const sine, float *const cosine) {
-    const float angle = IntoTurn(degrees, -180.0f);
+    const float magnitude = fabsf(degrees); /* a float: avr-libc's fabsf is fabs, a double */
+    const float angle = magnitude <= 180.0f ? degrees : IntoTurn(degrees, -180.0f);
     const float a = fabsf(angle); /* sin is odd, cos even: the angle's sign goes to sin at the end */
     float r = a; /* within ±45° of a = 90°·quadrant */
     int quadrant = 0;
@@ -147,16 +148,16 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
     /* The gyroscope: the Euler rates at the estimate (at the first sample, at the
      * measurement), their change as the control, and every filter's prediction. */
     LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
-    float rates[3];
-    float u[3];
-    EulerRates(rates, gyroscope, started ? roll : tilt.roll, started ? filter->pitch.x[0] : tilt.pitch);
+    float u[3]; /* the Euler rates, then (kept in filter->rates) their change per dt */
+    EulerRates(u, gyroscope, started ? roll : tilt.roll, started ? filter->pitch.x[0] : tilt.pitch);
     for (size_t i = 0; i < 3; i++) {
-        u[i] = (rates[i] - filter->rates[i]) * c->perDt;
-        filter->rates[i] = rates[i];
+        const float rate = u[i];
+        u[i] = (rate - filter->rates[i]) * c->perDt;
+        filter->rates[i] = rate;
     }
     if (!started) {
-        Start(&filter->roll, tilt.roll, rates[0]);
-        Start(&filter->pitch, tilt.pitch, rates[1]);
+        Start(&filter->roll, tilt.roll, filter->rates[0]);
+        Start(&filter->pitch, tilt.pitch, filter->rates[1]);
         filter->tiltShared = true; /* the same covariance */
         filter->initialised = true;
     } else {
@@ -197,7 +198,7 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
         (void)LabanKalman2Update(&filter->heading, hasHeading ? Near(measured, heading) : missing);
         filter->heading.x[0] = IntoTurn(filter->heading.x[0], 0.0f);
     } else if (hasHeading) {
-        Start(&filter->heading, measured, rates[2]);
+        Start(&filter->heading, measured, filter->rates[2]);
         filter->headingStarted = true;
     }
     LABAN_STAGE(LABAN_STAGE_UPDATE);
