@@ -34,6 +34,15 @@ import avr_bench  # noqa: E402  (sim/ is not a package: the runner's driver live
 #: that; a real difference (a setting, dt, a double promotion, another order of
 #: operations in a changed source) shows as 0.1° or more.
 PARITY_TOLERANCE_DEG = 0.01
+#: The seed's filter is held closer: its update uses only +, -, ×, ÷, √ (each correctly
+#: rounded by avr-libc as by SSE) and comparisons, no libm routine, so its roll, pitch
+#: and heading are the same bits on both sides. Only its quaternion is made with sinf and
+#: cosf of the half angles (LabanQuaternionFromEuler), whose last places differ: a few
+#: ulps of each component, a few 2⁻²⁴ rad (7e-6°) of rotation, and no memory to carry
+#: them (measured: 1.9e-5°). A changed order of operations in its update is carried by
+#: the filters' memory (one division replaced by a product with a reciprocal moved this
+#: recording by 1.8e-4°), so 1e-4° is the limit.
+SEED_PARITY_TOLERANCE_DEG = 1e-4
 
 
 def _angle_between(q: np.ndarray, r: np.ndarray) -> np.ndarray:
@@ -69,7 +78,8 @@ def test_host_and_avr_agree_to_float_rounding(
     # The scenario turns the board through large angles, so agreement means something.
     assert _angle_between(host[:1].repeat(len(host), axis=0), host).max() > 90.0
     angle = _angle_between(host, avr)
-    assert angle.max() < PARITY_TOLERANCE_DEG, f"worst {angle.max():.2g}° at sample {angle.argmax()}"
+    tolerance = SEED_PARITY_TOLERANCE_DEG if estimator == "seed" else PARITY_TOLERANCE_DEG
+    assert angle.max() < tolerance, f"worst {angle.max():.2g}° at sample {angle.argmax()}"
 
 
 def test_the_report_counts_every_sample(twin_random: avr_bench.Recording, reports: dict[str, avr_bench.Report]) -> None:
@@ -88,6 +98,28 @@ def test_the_report_counts_every_sample(twin_random: avr_bench.Recording, report
     assert sum(stage.mean for stage in report.stages.values()) == pytest.approx(report.all.mean)
     assert report.ram.state > 0 and report.ram.stack > 0
     assert report.ram.static + report.ram.stack_program < avr_bench.UNO_SRAM_BYTES
+
+
+#: What the seed's filter may cost on the recording above (20 s of the twin's random
+#: scenario at 200 Hz): what its rewrite for the AVR reached there (31,863 cycles mean,
+#: 40,957 max, 8,246 B of code, 167 B of state, 257 B of stack; docs/avr.md has the bench's
+#: figures), rounded up, so that they can only shrink.
+SEED_CEILING: dict[str, int] = {"cycles_mean": 32_500, "cycles_max": 42_000, "flash": 8_400, "state": 170, "stack": 270}
+
+
+def test_the_seed_filter_stays_cheap(reports: dict[str, avr_bench.Report]) -> None:
+    r = reports["seed"]
+    figures = {
+        "cycles_mean": r.all.mean,
+        "cycles_max": float(r.all.max),
+        "flash": float(r.flash.estimator),
+        "state": float(r.ram.state),
+        "stack": float(r.ram.stack),
+    }
+    over = {
+        name: f"{value:,.0f} > {SEED_CEILING[name]:,}" for name, value in figures.items() if value > SEED_CEILING[name]
+    }
+    assert not over, f"the seed's filter grew on the ATmega328P: {over} (functions: {r.flash.functions[:6]})"
 
 
 # --- the runner measures what it claims to ---------------------------------------------------
