@@ -90,8 +90,9 @@ static void EulerRates(float *const rates, const LabanVector3 *const rate, const
     float cosTheta;
     SinCos(roll, &sinPhi, &cosPhi);
     SinCos(pitch, &sinTheta, &cosTheta);
-    if (LabanAbsolute(cosTheta) < MINIMUM_COS_PITCH) {
-        cosTheta = cosTheta < 0.0f ? -MINIMUM_COS_PITCH : MINIMUM_COS_PITCH;
+    const float cosMagnitude = fabsf(cosTheta);
+    if (cosMagnitude < MINIMUM_COS_PITCH) {
+        cosTheta = signbit(cosTheta) ? -MINIMUM_COS_PITCH : MINIMUM_COS_PITCH;
     }
     /* (sin φ ωy + cos φ ωz) / cos θ, one division for roll' and heading'. */
     const float vertical = (sinPhi * rate->y + cosPhi * rate->z) / cosTheta;
