@@ -101,10 +101,10 @@ def test_the_report_counts_every_sample(twin_random: avr_bench.Recording, report
 
 
 #: What the seed's filter may cost on the recording above (20 s of the twin's random
-#: scenario at 200 Hz): what its rewrite for the AVR reached there (31,863 cycles mean,
-#: 40,957 max, 8,246 B of code, 167 B of state, 257 B of stack; docs/avr.md has the bench's
+#: scenario at 200 Hz): what its rewrite for the AVR reached there (31,809 cycles mean,
+#: 40,903 max, 8,202 B of code, 167 B of state, 257 B of stack; docs/avr.md has the bench's
 #: figures), rounded up, so that they can only shrink.
-SEED_CEILING: dict[str, int] = {"cycles_mean": 32_500, "cycles_max": 42_000, "flash": 8_400, "state": 170, "stack": 270}
+SEED_CEILING: dict[str, int] = {"cycles_mean": 32_500, "cycles_max": 42_000, "flash": 8_300, "state": 170, "stack": 270}
 
 
 def test_the_seed_filter_stays_cheap(reports: dict[str, avr_bench.Report]) -> None:
