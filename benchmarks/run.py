@@ -251,13 +251,16 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5, help="repeats per timing (best kept)")
     parser.add_argument("--broad", type=Path, default=ROOT.parent / "shared/data/broad", help="BROAD trials")
     parser.add_argument(
-        "--tyrex", type=Path, default=None, help="also the tyrex smartphone trials under this root (opt-in)"
+        "--tyrex", type=Path, default=ROOT.parent / "shared/data/tyrex", help="tyrex smartphone trials (root)"
     )
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3], help="twin boards (seeds)")
     parser.add_argument("--duration", type=float, default=60.0, help="seconds per twin scenario")
     parser.add_argument("--jobs", type=int, default=2, help="simavr runs at a time (the ATmega328P section)")
     args = parser.parse_args()
-    sections = estimator_sections(
+    import validation
+
+    sections = validation.section(args.broad, args.tyrex)
+    sections += estimator_sections(
         args.broad, args.output.parent / "benchmarks", tuple(args.seeds), args.duration, args.tyrex
     )
     sections += avr_section(args.jobs)

@@ -48,7 +48,6 @@ void LabanFilterSetSettings(LabanFilter *const filter, const LabanFilterSettings
     c->headingLimit = LabanRadiansFromDegrees(s->headingErrorLimit);
     c->tolerance2 = 0.01f * s->magTolerance;
     c->tolerance2 *= c->tolerance2;
-    c->proofTurn = LabanRadiansFromDegrees(s->fieldProofTurn);
     c->biasVariance0 = LabanRadiansFromDegrees(s->biasUncertainty);
     c->biasVariance0 *= c->biasVariance0;
     c->biasWalk2 = LabanRadiansFromDegrees(s->biasInstability);
@@ -72,22 +71,26 @@ void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings 
     filter->biasVariance = filter->coefficients.biasVariance0;
 }
 
-/* A vector summed over the block, read `lag` s before its end (the mean time of its
- * samples), turned into I. While the body turned by φ = ω·lag since then; turned back
- * by φ (to second order: v - φ × v + φ × (φ × v) / 2, a direction error of φ³/6: 1e-4
- * rad at 200°/s over 40 ms) it belongs with the strapdown orientation at the end. */
+/* A vector summed over the block (sum, n samples) turned into I. While the samples
+ * were read the body turned: sample k, read lag_k before the block's end, is turned
+ * back by φ_k = ω·lag_k (ω the block's rate) to belong with the strapdown orientation
+ * at the end. To first order that is v_k - ω × (lag_k v_k), exact whatever v does
+ * within the block (an acceleration that swings with the rotation, say) given
+ * lagged = Σ lag_k v_k; the second order, ω × (ω × lagged)·lag/2 with `lag` the mean
+ * lag, leaves a direction error of φ³/6 (1e-4 rad at 200°/s over 40 ms). */
 static void IntoInertial(const LabanFilter *const filter, float *const out, const float *const sum,
-                         const float inverseCount, const float *const rate, const float lag) {
+                         const float *const lagged, const float inverseCount, const float *const rate,
+                         const float lag) {
     float mean[3] = {0.0f, 0.0f, 0.0f};
-    float turn[3] = {0.0f, 0.0f, 0.0f};
+    float moment[3] = {0.0f, 0.0f, 0.0f};
     float first[3];
     float second[3];
     LabanVectorAxpy(mean, inverseCount, sum, 3);
-    LabanVectorAxpy(turn, lag, rate, 3);
-    LabanVectorCross(first, turn, mean);
-    LabanVectorCross(second, turn, first);
+    LabanVectorAxpy(moment, inverseCount, lagged, 3);
+    LabanVectorCross(first, rate, moment);
+    LabanVectorCross(second, rate, first);
     LabanVectorAxpy(mean, -1.0f, first, 3);
-    LabanVectorAxpy(mean, 0.5f, second, 3);
+    LabanVectorAxpy(mean, 0.5f * lag, second, 3);
     LabanVectorRotate(out, filter->strapdown, mean, false);
 }
 
@@ -175,7 +178,7 @@ static bool AcceptField(LabanFilter *const filter, const float *const field, con
     const bool forming = !filter->fieldProven && filter->headingTime < HEADING_WARM_UP;
     const bool matches = forming || Near(filter, filter->fieldSmooth, filter->reference);
     FollowCandidate(filter, !matches || !filter->fieldProven, dt);
-    const bool turned = filter->steadyTurn >= filter->coefficients.proofTurn;
+    const bool turned = filter->steadyTurn >= LabanRadiansFromDegrees(filter->settings.fieldProofTurn);
     if (!matches) {
         filter->magDisturbed = true;
         const float needed = filter->fieldProven ? filter->settings.newFieldTime : filter->settings.firstFieldTime;
@@ -280,7 +283,17 @@ static void CloseBlock(LabanFilter *const filter) {
     float accel[3];
     float push[3];
     BlockRate(filter, gyro, rate);
-    IntoInertial(filter, accel, block->accelSum, 1.0f / block->count, rate, 0.5f * (dt - filter->lastDt));
+    {
+        /* Σ φ_k × a_k = Φ × Σ a_k - Σ Φ_k × a_k: the exact first-order turn of each sample. */
+        const float inverse = 1.0f / block->count;
+        float mean[3] = {0.0f, 0.0f, 0.0f};
+        float first[3];
+        LabanVectorAxpy(mean, inverse, block->accelSum, 3);
+        LabanVectorCross(first, filter->angle, block->accelSum);
+        LabanVectorAxpy(first, -1.0f, filter->accelMoment, 3);
+        LabanVectorAxpy(mean, -inverse, first, 3);
+        LabanVectorRotate(accel, filter->strapdown, mean, false);
+    }
     const float rateGain = dt < RATE_TIME_CONSTANT ? dt * (1.0f / RATE_TIME_CONSTANT) : 1.0f;
     filter->rateSquare += rateGain * (LabanVectorDot(rate, rate, 3) - filter->rateSquare);
     LabanVectorSubtract(push, accel, filter->accelStage[1], 3);
@@ -311,8 +324,11 @@ static void FinishBlock(LabanFilter *const filter) {
     BlockRate(filter, gyro, rate);
     if (filter->fieldCount > 0.0f) {
         const float inverseFields = 1.0f / filter->fieldCount;
+        const float lag = dt - filter->fieldTimes * inverseFields; /* the fields' mean lag */
+        float lagged[3] = {0.0f, 0.0f, 0.0f}; /* the field is near constant over a block: Σ lag_j m_j ≈ lag Σ m_j */
         float field[3];
-        IntoInertial(filter, field, filter->fieldSum, inverseFields, rate, dt - filter->fieldTimes * inverseFields);
+        LabanVectorAxpy(lagged, lag, filter->fieldSum, 3);
+        IntoInertial(filter, field, filter->fieldSum, lagged, inverseFields, rate, lag);
         CorrectHeading(filter, field, half->still, magDrift);
         filter->fieldTime = 0.0f;
     }
@@ -345,10 +361,43 @@ static void FinishBlock(LabanFilter *const filter) {
         q[i] *= scale;
     }
     LabanStillnessBlockClear(&filter->block);
+    LabanVectorClear(filter->accelMoment, 3);
+    LabanVectorClear(filter->angle, 3);
     LabanVectorClear(filter->fieldSum, 3);
     filter->fieldTimes = 0.0f;
     filter->fieldCount = 0.0f;
     half->pending = false;
+}
+
+/* The strapdown step, q ⊗ (1, h) with h = (ω - b)·dt/2 (first order, renormalised
+ * once a block): w' = w - v·h, v' = v + w h + v × h; and the body's turn since the
+ * block began, Φ += 2h. Written out, not in loops: it runs every sample. */
+static void Integrate(LabanFilter *const filter, const float *const gyro, const float dt) {
+    float *const q = filter->strapdown;
+    float *const angle = filter->angle;
+    const float half = 0.5f * dt;
+    const float hx = (gyro[0] - filter->bias[0]) * half;
+    const float hy = (gyro[1] - filter->bias[1]) * half;
+    const float hz = (gyro[2] - filter->bias[2]) * half;
+    const float w = q[0], x = q[1], y = q[2], z = q[3];
+    q[0] = w - x * hx - y * hy - z * hz;
+    q[1] = x + w * hx + y * hz - z * hy;
+    q[2] = y + w * hy + z * hx - x * hz;
+    q[3] = z + w * hz + x * hy - y * hx;
+    angle[0] += hx + hx;
+    angle[1] += hy + hy;
+    angle[2] += hz + hz;
+}
+
+/* The block's sums (LabanStillnessBlock) and Σ Φ_k × a_k, for turning its mean
+ * accelerometer into I exactly to first order (CloseBlock). */
+static void Accumulate(LabanFilter *const filter, const float *const gyro, const float *const accel, const float dt) {
+    const float *const angle = filter->angle;
+    float *const moment = filter->accelMoment;
+    moment[0] += angle[1] * accel[2] - angle[2] * accel[1];
+    moment[1] += angle[2] * accel[0] - angle[0] * accel[2];
+    moment[2] += angle[0] * accel[1] - angle[1] * accel[0];
+    LabanStillnessAccumulate(&filter->block, gyro, accel, dt);
 }
 
 void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyroscope,
@@ -375,22 +424,9 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
             return;
         }
     } else {
-        /* q ⊗ (1, h), h = (ω - b)·dt/2: a first-order step, renormalised once a block:
-         * w' = w - v·h, v' = v + w h + v × h. */
-        float *const q = filter->strapdown;
-        float h[3];
-        float turn[3];
-        LabanVectorSubtract(h, gyro, filter->bias, 3);
-        for (size_t i = 0; i < 3; i++) {
-            h[i] *= 0.5f * dt;
-        }
-        LabanVectorCross(turn, &q[1], h);
-        LabanVectorAxpy(turn, q[0], h, 3);
-        q[0] -= LabanVectorDot(&q[1], h, 3);
-        LabanVectorAdd(&q[1], turn, 3);
+        Integrate(filter, gyro, dt);
     }
-    LabanStillnessAccumulate(&filter->block, gyro, accel, dt);
-    filter->lastDt = dt;
+    Accumulate(filter, gyro, accel, dt);
     filter->fieldTime += dt;
     if (hasField) {
         LabanVectorAdd(filter->fieldSum, field, 3);

@@ -153,7 +153,6 @@ typedef struct {
     float restMagRate;        /**< 1/s */
     float headingLimit;       /**< rad */
     float tolerance2;         /**< (magTolerance / 100)² */
-    float proofTurn;          /**< rad */
     float biasVariance0;      /**< (rad/s)² */
     float biasWalk2;          /**< (rad/s)² per s */
     float biasNoise2;         /**< (rad/s)²·s */
@@ -178,7 +177,8 @@ typedef struct {
     LabanStillness rest;
     LabanStillnessBlock block; /**< the samples since the last correction (kept until its second half) */
     LabanFilterHalf half;
-    float lastDt;            /**< s, the block's last sample period */
+    float angle[3];          /**< Φ, the body's turn since the block began (body frame), rad */
+    float accelMoment[3];    /**< Σ Φ_k × a_k over the block, rad·m/s² */
     float fieldSum[3];       /**< Σ field over the block, body frame, µT */
     float fieldTimes;        /**< Σ of each field's time within the block, s */
     float fieldCount;        /**< fields in fieldSum */

@@ -35,10 +35,16 @@ void LabanStillnessBlockClear(LabanStillnessBlock *const block) { memset(block, 
 
 void LabanStillnessAccumulate(LabanStillnessBlock *const block, const float *const gyroscope,
                               const float *const accelerometer, const float dt) {
-    LabanVectorAdd(block->gyroSum, gyroscope, 3);
-    LabanVectorAdd(block->accelSum, accelerometer, 3);
-    block->gyroSquares += LabanVectorDot(gyroscope, gyroscope, 3);
-    block->accelSquares += LabanVectorDot(accelerometer, accelerometer, 3);
+    /* Written out, not in loops: the laban filter calls it every sample. */
+    block->gyroSum[0] += gyroscope[0];
+    block->gyroSum[1] += gyroscope[1];
+    block->gyroSum[2] += gyroscope[2];
+    block->accelSum[0] += accelerometer[0];
+    block->accelSum[1] += accelerometer[1];
+    block->accelSum[2] += accelerometer[2];
+    block->gyroSquares += gyroscope[0] * gyroscope[0] + gyroscope[1] * gyroscope[1] + gyroscope[2] * gyroscope[2];
+    block->accelSquares +=
+        accelerometer[0] * accelerometer[0] + accelerometer[1] * accelerometer[1] + accelerometer[2] * accelerometer[2];
     block->duration += dt;
     block->count += 1.0f;
 }

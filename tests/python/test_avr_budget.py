@@ -19,8 +19,8 @@ import avr_bench  # noqa: E402  (sim/ is not a package)
 
 BUDGET = avr_bench.BUDGET
 #: Bytes the estimator's code may take until it meets BUDGET["flash_estimator"]: what it
-#: measured when this estimator landed (14,970 B), rounded up.
-FLASH_CEILING = 15_000
+#: measured when this estimator landed (16,942 B: its fast path written out, which cycles needed), rounded up.
+FLASH_CEILING = 17_000
 
 
 @pytest.fixture(scope="module", params=avr_bench.BENCH_RATES_HZ, ids=lambda rate: f"{rate:g}Hz")
