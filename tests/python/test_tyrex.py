@@ -26,7 +26,7 @@ from laban.evaluation.broad_run import evaluate_estimators, laban_estimator
 from laban.evaluation.trial import Trial
 from laban.evaluation.tyrex import TYREX_TITLE, load_tyrex
 from laban.logfile import LogError, LogWarning, read_log
-from laban.tyrex import UnsupportedTrialError, import_tyrex, read_catalogue
+from laban.tyrex import import_tyrex, read_catalogue
 from laban.tyrex.catalogue import BENCHMARK_CODE
 from tyrex_synthetic import GYRO_BIAS, HARD, PHONE_BIAS_ERROR, Synthetic, write_trial
 
@@ -259,14 +259,6 @@ def test_bad_motion_capture_is_named(tmp_path):
     mat.unlink()
     with pytest.raises(LogError, match=r"\.mat: no such file"):
         quiet_import(synthetic.folder)
-
-
-def test_ios_trials_are_refused(tmp_path):
-    folder = tmp_path / "ios" / "Jakob_iPhone5_NoDist_AR"
-    folder.mkdir(parents=True)
-    (folder / "description.txt").write_text("[Time]\nBootTime = 1\n")
-    with pytest.raises(UnsupportedTrialError, match=r"an iOS recording of the benchmark.*Android trials only"):
-        import_tyrex(folder)
 
 
 # --- the command ------------------------------------------------------------------------------------

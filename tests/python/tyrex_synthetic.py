@@ -10,6 +10,7 @@ with C phone → rigid body and E room → NWU.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -170,11 +171,32 @@ def write_trial(
     (folder / "gyroscope.txt").write_text("".join(lines))
     (folder / "timeAlignment.txt").write_text(f"  {offset + file_offset_error:.7e}\n")
 
-    frames = int(40.0 * FRAME_RATE)
-    tau = np.arange(frames) / FRAME_RATE
-    rigid = room_to_nwu.inv() * orientation(tau - offset) * phone_to_body.inv()
-    columns = rigid.as_matrix().transpose(0, 2, 1).reshape(frames, 9).T  # column-major per frame
     untracked = (20.0, 20.5)
+    write_capture(root, name, orientation, offset, phone_to_body, room_to_nwu, untracked)
+    if not (android / f"calib_gyr_Nexus5_{day}").exists():
+        write_calibrations(android, day)
+    excluded = (30.0, 31.0)
+    if catalogue:
+        write_catalogue_line(root, name, "Nexus5", f"N5{day}", excluded)
+    return Synthetic(root, name, folder, offset, phone_to_body, room_to_nwu, heading, untracked, excluded)
+
+
+def write_capture(
+    root: Path,
+    name: str,
+    motion: Callable[[np.ndarray], Rotation],
+    offset: float,
+    phone_to_body: Rotation,
+    room_to_nwu: Rotation,
+    untracked: tuple[float, float],
+    seconds: float = 40.0,
+) -> None:
+    """qualisys/<name>.mat as QTM exports it: the rigid body R_k = E⁻¹ Q(τ_k - offset) C⁻¹
+    at τ_k = k / 60 s, NaN over `untracked` (s of motion-capture time)."""
+    frames = int(seconds * FRAME_RATE)
+    tau = np.arange(frames) / FRAME_RATE
+    rigid = room_to_nwu.inv() * motion(tau - offset) * phone_to_body.inv()
+    columns = rigid.as_matrix().transpose(0, 2, 1).reshape(frames, 9).T  # column-major per frame
     columns[:, (tau >= untracked[0]) & (tau <= untracked[1])] = np.nan
     capture = {
         "File": "synthetic.qtm",
@@ -184,17 +206,16 @@ def write_trial(
     }
     (root / "qualisys").mkdir(exist_ok=True)
     scipy.io.savemat(root / "qualisys" / f"{name}.mat", {name: capture})
-    if not (android / f"calib_gyr_Nexus5_{day}").exists():
-        write_calibrations(android, day)
-    excluded = (30.0, 31.0)
-    if catalogue:
-        code = root / "src" / "Benchmark"
-        code.mkdir(parents=True, exist_ok=True)
-        dist = "true" if "_Dist_" in name else "false"
-        with (code / "AttitudeBenchmarks.m").open("a") as handle:
-            handle.write(
-                "% a comment line: obj.loadTest('Ignored', 'x', 'Nexus5', false, 'ar', [], 'N5d9');\n"
-                f"            obj.datasets{{end + 1}} = obj.loadTest('{name}', 'synth', 'Nexus5', {dist}, 'ar', "
-                f"[{excluded[0]} {excluded[1]}], 'N5{day}');\n"
-            )
-    return Synthetic(root, name, folder, offset, phone_to_body, room_to_nwu, heading, untracked, excluded)
+
+
+def write_catalogue_line(root: Path, name: str, device: str, calibration: str, excluded: tuple[float, float]) -> None:
+    """Appends the trial's loadTest line (and a commented one) to src/Benchmark/AttitudeBenchmarks.m."""
+    code = root / "src" / "Benchmark"
+    code.mkdir(parents=True, exist_ok=True)
+    dist = "true" if "_Dist_" in name else "false"
+    with (code / "AttitudeBenchmarks.m").open("a") as handle:
+        handle.write(
+            f"% a comment line: obj.loadTest('Ignored', 'x', '{device}', false, 'ar', [], '{calibration[:2]}d9');\n"
+            f"            obj.datasets{{end + 1}} = obj.loadTest('{name}', 'synth', '{device}', {dist}, 'ar', "
+            f"[{excluded[0]} {excluded[1]}], '{calibration}');\n"
+        )

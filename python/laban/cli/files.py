@@ -103,7 +103,11 @@ def _time_offset(value: str) -> str | float:
     type=click.Path(dir_okay=False, path_type=Path),
     help="The authors' AttitudeBenchmarks.m (default: ROOT/src/Benchmark/AttitudeBenchmarks.m).",
 )
-@click.option("--phone-calibration", is_flag=True, help="Use the phone's own bias and hard-iron estimates.")
+@click.option(
+    "--phone-calibration",
+    is_flag=True,
+    help="Use the phone's own bias and hard-iron estimates (iOS: its calibrated field, the gyroscope as measured).",
+)
 @click.option(
     "--time-offset",
     default="file",
@@ -120,9 +124,12 @@ def import_tyrex(
     phone_calibration: bool,
     time_offset: str,
 ) -> None:
-    """An Android trial of the smartphone benchmark (Michel et al., PerCom 2017, CeCILL 2.1).
+    """A trial of the smartphone benchmark (Michel et al., PerCom 2017, CeCILL 2.1).
 
-    TRIAL_DIR is ROOT/android/<Person>_<Phone>_<Dist|NoDist>_<Motion>. The rows are the
+    TRIAL_DIR is ROOT/android/<Person>_Nexus5_<Dist|NoDist>_<Motion> or
+    ROOT/ios/<Person>_<iPhone4S|iPhone5>_...: record.properties makes it Android,
+    description.txt iOS (accelerometer in g with Apple's sign, turned into m/s² of
+    specific force; time stamps since boot, minus its BootTime). The rows are the
     gyroscope's samples with their real phone times; the gyroscope and magnetometer are
     calibrated as the authors do it (bias from the day's calib_gyr recording, hard and
     soft iron from its calib_mag tumble, by Laban's own fits; the phone's own estimates,
@@ -133,7 +140,7 @@ def import_tyrex(
     capture's body rates) and room → Earth (gravity's mean direction, the field's robust
     mean heading); empty where the rigid body was not tracked. `movement` marks the rows
     the authors score. Prints one line: samples, rate, calibration, the rotations and the
-    check of the time alignment against the gyroscope. iOS trials are refused.
+    check of the time alignment against the gyroscope.
     """
     from ..logfile import write_log
     from ..tyrex import import_tyrex as convert

@@ -1,14 +1,15 @@
 """The smartphone benchmark of Michel, Genevès, Fourati and Layaïda ("On Attitude
 Estimation with Smartphones", PerCom 2017, hal-01376745; CeCILL 2.1) as an
-evaluation set: its Android trials, imported by laban.tyrex, as Trials that the
-same code scores as BROAD's (laban.evaluation.broad_run.evaluate_estimators).
+evaluation set: its Android and iOS trials, imported by laban.tyrex, as Trials that
+the same code scores as BROAD's (laban.evaluation.broad_run.evaluate_estimators).
 
-A benchmark root holds ``android/<Person>_<Phone>_<Dist|NoDist>_<Motion>/`` with the
-day's ``calib_gyr_*`` and ``calib_mag_*`` recordings beside them, ``qualisys/<trial>.mat``
+A benchmark root holds ``android/<Person>_<Phone>_<Dist|NoDist>_<Motion>/`` (the
+Nexus 5's) and ``ios/<Person>_<Phone>_...`` (the iPhones'), each with the day's
+``calib_gyr_*`` and ``calib_mag_*`` recordings beside them, ``qualisys/<trial>.mat``
 and, where present, the authors' ``src/Benchmark/AttitudeBenchmarks.m``.
 
-Timing: the phone's samples are irregular in principle (in practice a 5.035 ms step
-with rare gaps); each trial carries its per-sample periods (`sample_periods`, what
+Timing: the phone's samples are irregular in principle (in practice the Nexus 5's
+5.035 ms step with rare gaps); each trial carries its per-sample periods (`sample_periods`, what
 Laban's estimators take as dt) and its median rate (`sampling_rate`, for filters that
 need a constant period). Groups: "all", "NoDist" or "Dist", then the motion ("AR",
 "BackPocket", ...).
@@ -39,9 +40,11 @@ from .metrics import BoolArray, FloatArray
 from .trial import Trial
 
 _EXPECTED = (
-    "a tyrex benchmark root holds android/<Person>_<Phone>_<Dist|NoDist>_<Motion>/ trial folders, their "
-    "calib_gyr_* and calib_mag_* recordings, and qualisys/<trial>.mat (see ../shared/data/README.md)"
+    "a tyrex benchmark root holds android/ and/or ios/ with <Person>_<Phone>_<Dist|NoDist>_<Motion>/ trial "
+    "folders, their calib_gyr_* and calib_mag_* recordings, and qualisys/<trial>.mat (see ../shared/data/README.md)"
 )
+#: The folders of a benchmark root that hold trials, one per platform.
+PLATFORM_FOLDERS = ("android", "ios")
 #: A gyroscope gap longer than this (s) after the last scored row ends the trial there.
 GAP_CUT_S = 1.0
 #: The title of a tyrex report.
@@ -53,11 +56,11 @@ TYREX_TITLE = (
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class TyrexTrial(Trial):
-    """One Android trial of the benchmark, with what its import found."""
+    """One trial of the benchmark (Android or iOS), with what its import found."""
 
     t: FloatArray  #: (N,) s, the phone's clock (motion-capture time = t + meta["time_offset_s"])
     person: str  #: e.g. "Guillaume"
-    device: str  #: e.g. "Nexus5"
+    device: str  #: e.g. "Nexus5", "iPhone4S"
     motion: str  #: e.g. "BackPocket"
     disturbed: bool  #: the Dist trials (magnetic perturbations)
     meta: dict[str, object] = field(default_factory=dict)  #: the imported log's metadata
@@ -114,19 +117,26 @@ def _rows_kept(t: FloatArray, movement: BoolArray) -> int:
 
 
 def trial_folders(root: str | Path) -> list[Path]:
-    """The Android trial folders of a benchmark root that have a motion capture, by name.
+    """The trial folders (android/ and ios/) of a benchmark root that have a motion
+    capture, by name.
 
     Raises:
-        FileNotFoundError: no android/ folder, or no trial in it.
+        FileNotFoundError: neither android/ nor ios/, or no trial in them.
     """
     base = Path(root)
-    android = base / "android"
-    if not android.is_dir():
-        raise FileNotFoundError(f"tyrex data not found: {android} is not a folder; {_EXPECTED}")
+    platforms = [base / name for name in PLATFORM_FOLDERS if (base / name).is_dir()]
+    if not platforms:
+        raise FileNotFoundError(
+            f"tyrex data not found: neither {base / 'android'} nor {base / 'ios'} is a folder; {_EXPECTED}"
+        )
     folders = sorted(
-        folder
-        for folder in android.iterdir()
-        if folder.is_dir() and TrialName.parse(folder.name) is not None and "iphone" not in folder.name.lower()
+        (
+            folder
+            for platform in platforms
+            for folder in platform.iterdir()
+            if folder.is_dir() and TrialName.parse(folder.name) is not None
+        ),
+        key=lambda folder: folder.name,
     )
     with_capture = [folder for folder in folders if (base / "qualisys" / f"{folder.name}.mat").is_file()]
     for folder in sorted(set(folders) - set(with_capture)):
@@ -143,12 +153,12 @@ def load_tyrex(
     time_offset: str | float = "file",
     progress: bool = False,
 ) -> list[TyrexTrial]:
-    """Every Android trial of the benchmark under `root` (or those named), imported.
+    """Every trial of the benchmark under `root` (or those named), Android and iOS, imported.
 
     Each calibration day is fitted once and shared by its trials.
 
     Args:
-        root: the benchmark's root (android/, qualisys/, src/).
+        root: the benchmark's root (android/, ios/, qualisys/, src/).
         names: trial folder names to load (default: every trial with a motion capture).
         time_offset: as laban.tyrex.import_tyrex: "file", "gyro" or seconds.
         progress: a progress bar on stderr.

@@ -1,9 +1,10 @@
 """The smartphone benchmark of Michel, Genevès, Fourati and Layaïda, "On Attitude
 Estimation with Smartphones", PerCom 2017 (hal-01376745; CeCILL 2.1): its Android
-trials as Laban logs with aligned optical truth.
+and iOS trials as Laban logs with aligned optical truth.
 
 - laban.tyrex.textfiles: the phone's text files, checked line by line;
-- laban.tyrex.phone: one recording on the gyroscope's time base;
+- laban.tyrex.phone: one recording (Android or iOS) on the gyroscope's time base, in
+  m/s², rad/s and µT;
 - laban.tyrex.catalogue: the authors' list of trials (AttitudeBenchmarks.m);
 - laban.tyrex.calibrate: the day's calibration, by Laban's own fits;
 - laban.tyrex.mocap: the motion capture (QTM .mat), interpolated by slerp;
@@ -13,19 +14,21 @@ trials as Laban logs with aligned optical truth.
 
 from .calibrate import SensorCalibration, benchmark_place, own_calibration, phone_calibration
 from .catalogue import CatalogueEntry, TrialName, read_catalogue
-from .phone import UnsupportedTrialError
+from .phone import ANDROID, IOS, recording_platform
 from .trial import TyrexImport, import_tyrex, refuse_input_as_output
 
 __all__ = [
+    "ANDROID",
+    "IOS",
     "CatalogueEntry",
     "SensorCalibration",
     "TrialName",
     "TyrexImport",
-    "UnsupportedTrialError",
     "benchmark_place",
     "import_tyrex",
     "own_calibration",
     "phone_calibration",
     "read_catalogue",
+    "recording_platform",
     "refuse_input_as_output",
 ]

@@ -4,9 +4,15 @@ magnetometer hard and soft iron from the day's tumble ``calib_mag_<device>_<day>
 both fitted by Laban's own calibration code (laban.calibration, what ``laban
 calibrate gyro`` and ``laban calibrate mag`` run), the accelerometer raw.
 
-When no calibration recording can be used, the phone's own estimates stand in (the
-bias and hard-iron columns of gyroscope.txt and magnetometer.txt, which are what the
-phone's calibrated files hold), with a warning that says so.
+The recordings of a day lie beside the trial (android/ or ios/): the authors'
+loadCalibration reads the iPhones' ``calib_gyr_iPhone4S_d2`` ... from ios/ with
+loadiOSDataset.m, so they go through the same reader as the trial (laban.tyrex.phone).
+
+When no calibration recording can be used, the phone's own estimates stand in, with
+a warning that says so: on Android the bias and hard-iron columns of gyroscope.txt
+and magnetometer.txt (which are what the phone's calibrated files hold); on iOS the
+field of magnetometer-calibrated.txt and the gyroscope uncorrected (iOS records no
+bias estimate: the authors' "osR" choice falls back to the raw gyroscope too).
 
 The magnetometer is fitted to the field of the authors' place and date (Grenoble,
 45.187778° N 5.726945° E, 200 m, 2016-05-31, their createContextFromLocationAndDate)
@@ -26,7 +32,7 @@ from numpy.typing import NDArray
 from .. import earth
 from ..calibration import CalibrationError, Place, calibrate_log
 from ..logfile import LogError, LogWarning
-from .phone import PROPERTIES, PhoneRecording, read_phone, recording_log
+from .phone import ANDROID, PROPERTIES, PROPERTIES_WHAT, PhoneRecording, read_phone, recording_log
 from .textfiles import read_properties
 
 FloatArray = NDArray[np.float64]
@@ -75,16 +81,29 @@ class SensorCalibration:
     files: list[Path] = field(default_factory=list)  #: every file the calibration read
 
     def gyroscope(self, recording: PhoneRecording) -> FloatArray:
-        """The recording's gyroscope rows, calibrated (rad/s)."""
+        """The recording's gyroscope rows, calibrated (rad/s); with the phone's
+        calibration on iOS, which has no bias estimate, as measured."""
         if self.gyroscope_bias is not None:
             return recording.gyroscope - self.gyroscope_bias
-        return recording.gyroscope - recording.gyroscope_phone_bias
+        if recording.gyroscope_phone_bias is not None:
+            return recording.gyroscope - recording.gyroscope_phone_bias
+        return recording.gyroscope
 
-    def magnetometer(self, recording: PhoneRecording) -> FloatArray:
-        """The recording's magnetometer samples, calibrated (µT)."""
+    def magnetometer(self, recording: PhoneRecording) -> tuple[FloatArray, FloatArray]:
+        """The recording's magnetometer samples, calibrated: their times (s) and values (µT).
+
+        Raises:
+            LogError: the phone's calibration of an iOS recording without
+                magnetometer-calibrated.txt.
+        """
         if self.hard_iron is not None and self.soft_iron is not None:
-            return (recording.magnetometer - self.hard_iron) @ self.soft_iron.T
-        return recording.magnetometer - recording.magnetometer_phone_hard_iron
+            return recording.magnetometer_t, (recording.magnetometer - self.hard_iron) @ self.soft_iron.T
+        if recording.phone_magnetometer_t is None or recording.phone_magnetometer is None:
+            raise LogError(
+                f"{recording.folder}: no calibration of the magnetometer: the phone's own is "
+                f"{recording.phone_magnetometer_note} and {self.description}"
+            )
+        return recording.phone_magnetometer_t, recording.phone_magnetometer
 
     def meta(self) -> dict[str, object]:
         """The log metadata that records this calibration."""
@@ -105,36 +124,37 @@ class SensorCalibration:
         return out
 
 
-def calibration_folders(android: Path, device: str, day: str) -> tuple[Path, Path]:
-    """The day's gyroscope and magnetometer calibration recordings (may not exist)."""
-    return android / f"calib_gyr_{device}_{day}", android / f"calib_mag_{device}_{day}"
+def calibration_folders(recordings: Path, device: str, day: str) -> tuple[Path, Path]:
+    """The day's gyroscope and magnetometer calibration recordings in `recordings`
+    (android/ or ios/; they may not exist)."""
+    return recordings / f"calib_gyr_{device}_{day}", recordings / f"calib_mag_{device}_{day}"
 
 
 def _start_date(folder: Path) -> dt.date | None:
-    """The UTC date of a recording's record.properties StartTime, if readable."""
+    """The UTC date of an Android recording's record.properties StartTime, if readable."""
     try:
-        stamp = float(read_properties(folder / PROPERTIES)["Time.StartTime"])
+        stamp = float(read_properties(folder / PROPERTIES, PROPERTIES_WHAT)["Time.StartTime"])
         return dt.datetime.fromtimestamp(stamp, dt.timezone.utc).date()
     except (LogError, KeyError, ValueError, OverflowError, OSError):
         return None
 
 
-def day_from_dates(android: Path, device: str, start_unix_s: float | None) -> str | None:
+def day_from_dates(recordings: Path, device: str, start_unix_s: float | None) -> str | None:
     """The calibration day whose two recordings were made on the trial's (UTC) date, if
-    one day and only one matches."""
-    if start_unix_s is None or not android.is_dir():
+    one day and only one matches (Android: an iOS recording has no date)."""
+    if start_unix_s is None or not recordings.is_dir():
         return None
     date = dt.datetime.fromtimestamp(start_unix_s, dt.timezone.utc).date()
     days = set()
-    for folder in android.glob(f"calib_gyr_{device}_d*"):
+    for folder in recordings.glob(f"calib_gyr_{device}_d*"):
         day = folder.name.rsplit("_", 1)[-1]
-        recordings = calibration_folders(android, device, day)
-        if all(_start_date(recording) == date for recording in recordings):
+        pair = calibration_folders(recordings, device, day)
+        if all(_start_date(recording) == date for recording in pair):
             days.add(day)
     return days.pop() if len(days) == 1 else None
 
 
-def own_calibration(android: Path, device: str, day: str, place: Place | None = None) -> SensorCalibration:
+def own_calibration(recordings: Path, device: str, day: str, place: Place | None = None) -> SensorCalibration:
     """Gyroscope bias and magnetometer hard and soft iron from the day's recordings.
 
     Raises:
@@ -143,7 +163,7 @@ def own_calibration(android: Path, device: str, day: str, place: Place | None = 
             of the sphere covered, ...), with the reason.
     """
     place = place or benchmark_place()
-    gyro_folder, mag_folder = calibration_folders(android, device, day)
+    gyro_folder, mag_folder = calibration_folders(recordings, device, day)
     for folder in (gyro_folder, mag_folder):
         if not folder.is_dir():
             raise LogError(f"{folder}: no such folder (the {device}'s calibration recording of day {day})")
@@ -190,33 +210,41 @@ def own_calibration(android: Path, device: str, day: str, place: Place | None = 
     )
 
 
-def phone_calibration(reason: str) -> SensorCalibration:
+def phone_calibration(reason: str, platform: str = ANDROID) -> SensorCalibration:
     """The phone's own estimates, for when no calibration recording can be used."""
+    if platform == ANDROID:
+        what = (
+            "the phone's own gyroscope bias and magnetometer hard-iron estimates (the columns 5-7 of gyroscope.txt "
+            "and magnetometer.txt, as in its calibrated files)"
+        )
+    else:
+        what = (
+            "iOS's own calibrated field (magnetometer-calibrated.txt) and the gyroscope as measured (iOS records "
+            "no bias estimate)"
+        )
     return SensorCalibration(
         kind="phone",
-        description=(
-            "phone: the phone's own gyroscope bias and magnetometer hard-iron estimates (the columns 5-7 of "
-            f"gyroscope.txt and magnetometer.txt, as in its calibrated files), because {reason}; accelerometer raw"
-        ),
+        description=f"phone: {what}, because {reason}; accelerometer raw",
         summary="the phone's own",
     )
 
 
 def resolve_calibration(
-    android: Path,
+    recordings: Path,
     device: str,
     day: str | None,
     day_source: str,
     *,
     place: Place | None = None,
+    platform: str = ANDROID,
 ) -> SensorCalibration:
     """The own calibration of `day`, or the phone's with a warning that says why not."""
     if day is None:
         reason = f"the calibration day is unknown ({day_source}; give --day)"
     else:
         try:
-            return own_calibration(android, device, day, place)
+            return own_calibration(recordings, device, day, place)
         except (LogError, CalibrationError) as error:
             reason = f"the day {day} recordings cannot be used ({error})"
     warnings.warn(f"calibrating with the phone's own estimates: {reason}", LogWarning, stacklevel=2)
-    return phone_calibration(reason)
+    return phone_calibration(reason, platform)

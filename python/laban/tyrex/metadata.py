@@ -12,7 +12,7 @@ from .alignment import MOVING_RATE, WINDOW_S, HeadingFit, RotationFit, TimeCheck
 from .calibrate import SensorCalibration
 from .catalogue import SCORED_WINDOW_S, CatalogueEntry, TrialName
 from .mocap import MotionCapture
-from .phone import PhoneRecording, Placement
+from .phone import ANDROID, STANDARD_GRAVITY, PhoneRecording, Placement
 
 DATASET = (
     "tyrex benchmarks-attitude-smartphones: T. Michel, P. Genevès, H. Fourati, N. Layaïda, On Attitude "
@@ -33,12 +33,27 @@ def _excluded(entry: CatalogueEntry | None) -> str:
 def _phone(recording: PhoneRecording, placement: Placement) -> dict[str, object]:
     limit = recording.accelerometer_limit
     dropped = ", ".join(f"{name} {count}" for name, count in recording.dropped.items())
+    if recording.platform == ANDROID:
+        units = "accelerometer.txt m/s² (specific force), gyroscope.txt rad/s, magnetometer.txt µT, as written"
+        clock = "s from the recording's start (the files' time stamps)"
+    else:
+        units = (
+            f"accelerometer.txt g with Apple's sign, taken as -{STANDARD_GRAVITY} × the file (specific force, m/s²); "
+            "gyroscope.txt rad/s, magnetometer.txt µT, as written"
+        )
+        clock = (
+            "s from the recording's start: the files' time stamps (s since boot) minus description.txt's BootTime "
+            f"{recording.boot_time_s:.4f} s"
+        )
     return {
         "device": recording.device,
+        "platform": recording.platform,
+        "phone_units": units,
+        "phone_clock": clock,
         "mag_axes": "+x+y+z (the phone's axes: x right, y up the screen, z out of it)",
         "rows": "the gyroscope's samples at their phone times; accelerometer interpolated onto them; each "
         "magnetometer sample on the first row at or after it",
-        "mag_samples": placement.text(len(recording.magnetometer_t)),
+        "mag_samples": placement.text(placement.placed + placement.superseded + placement.outside),
         "dropped_samples": f"{dropped} (time stamp repeated or backwards); {recording.rows_outside_accelerometer} "
         "gyroscope samples outside the accelerometer's span",
         "gyro_gaps": recording.gaps.text(),
@@ -46,6 +61,7 @@ def _phone(recording: PhoneRecording, placement: Placement) -> dict[str, object]
         if limit is None
         else f"{recording.accelerometer_saturated} rows with an axis at ±{limit:.2f} m/s², kept as measured",
         "phone_start_unix_s": recording.start_unix_s if recording.start_unix_s is not None else "unknown",
+        "phone_mag_calibration": recording.phone_magnetometer_note,
     }
 
 

@@ -1,5 +1,5 @@
-"""The benchmark's Android text files: one sample per line, whitespace-separated
-numbers, the time stamp (s, phone clock) first.
+"""The benchmark's phone text files (Android and iOS): one sample per line,
+whitespace-separated numbers, the time stamp (s, phone clock) first.
 
 Reading checks every line and names file, line and cause of the first problem. A
 last line without its end of line was cut off mid-write: it is dropped with a
@@ -131,10 +131,11 @@ def read_number(path: Path, what: str) -> float:
     return value
 
 
-def read_properties(path: Path) -> dict[str, str]:
-    """record.properties (INI sections [Device], [Time]) as "Section.Key" → value."""
+def read_properties(path: Path, what: str) -> dict[str, str]:
+    """An INI file (record.properties: [Device], [Time]; description.txt: [Time]) as
+    "Section.Key" → value. `what` says what the file is, for messages."""
     if not path.is_file():
-        raise LogError(f"{path}: no such file (the Android recorder's device and start-time file)")
+        raise LogError(f"{path}: no such file ({what})")
     parser = configparser.ConfigParser(interpolation=None)
     parser.optionxform = str  # type: ignore[assignment,method-assign]
     try:
@@ -142,7 +143,19 @@ def read_properties(path: Path) -> dict[str, str]:
     except configparser.Error as error:
         line = getattr(error, "lineno", None)
         where = f"{path}:{line}" if line else str(path)
-        raise LogError(f"{where}: not an INI file of [Device] and [Time] sections ({error.message})") from error
+        raise LogError(
+            f"{where}: not an INI file of [Section] and key = value lines ({what}; {' '.join(error.message.split())})"
+        ) from error
     return {
         f"{section}.{key}": value.strip() for section in parser.sections() for key, value in parser[section].items()
     }
+
+
+def find_property(properties: dict[str, str], name: str) -> str | None:
+    """The value of "Section.Key", the names compared without case (as the authors'
+    inifile.m reads them)."""
+    wanted = name.lower()
+    for key, value in properties.items():
+        if key.lower() == wanted:
+            return value
+    return None

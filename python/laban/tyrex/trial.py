@@ -1,5 +1,5 @@
-"""One trial of the benchmark as a Laban log with truth: the library side of
-``laban import tyrex``.
+"""One trial of the benchmark, Android or iOS, as a Laban log with truth: the
+library side of ``laban import tyrex``.
 
 The log's rows are the gyroscope's samples with their real phone times (`t`, s;
 motion-capture time is t + time_offset_s); the gyroscope and magnetometer
@@ -38,7 +38,7 @@ from .calibrate import SensorCalibration, benchmark_place, day_from_dates, phone
 from .catalogue import BENCHMARK_CODE, SCORED_WINDOW_S, CatalogueEntry, TrialName, read_catalogue
 from .metadata import log_metadata
 from .mocap import MotionCapture, read_motion_capture
-from .phone import PhoneRecording, Placement, place_on_rows, read_phone, refuse_ios
+from .phone import PhoneRecording, Placement, place_on_rows, read_phone
 from .textfiles import read_number
 
 FloatArray = NDArray[np.float64]
@@ -46,6 +46,8 @@ FloatArray = NDArray[np.float64]
 TIME_ALIGNMENT = "timeAlignment.txt"
 #: What `time_offset` may name besides a number of seconds.
 TIME_OFFSETS = ("file", "gyro")
+#: At least this fraction of the phone's rows must fall inside the motion capture at the file's offset.
+MINIMUM_OVERLAP = 0.2
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,7 +107,7 @@ def _device_folder_name(recording: PhoneRecording, trial_name: TrialName | None,
         return entry.calibration_device
     if trial_name is not None:
         return trial_name.device
-    return recording.properties.get("Device.Model", "").replace(" ", "")
+    return recording.model
 
 
 def _catalogue_entry(name: str, code: Path) -> CatalogueEntry | None:
@@ -128,13 +130,13 @@ def _catalogue_entry(name: str, code: Path) -> CatalogueEntry | None:
 
 
 def _calibration_day(
-    day: str | None, entry: CatalogueEntry | None, android: Path, device: str, recording: PhoneRecording, code: Path
+    day: str | None, entry: CatalogueEntry | None, recordings: Path, device: str, recording: PhoneRecording, code: Path
 ) -> tuple[str | None, str]:
     if day is not None:
         return day, "--day"
     if entry is not None:
         return entry.day, f"{code.name}:{entry.line} ({entry.calibration})"
-    inferred = day_from_dates(android, device, recording.start_unix_s)
+    inferred = day_from_dates(recordings, device, recording.start_unix_s)
     if inferred is not None:
         warnings.warn(
             f"calibration day {inferred} taken from the recordings' dates (the {device}'s calibration recordings "
@@ -143,6 +145,8 @@ def _calibration_day(
             stacklevel=3,
         )
         return inferred, "the recordings' dates"
+    if recording.start_unix_s is None:
+        return None, "not in AttitudeBenchmarks.m, and the recording has no date to match the calibration recordings'"
     return None, "not in AttitudeBenchmarks.m, and no calibration recording of the same date"
 
 
@@ -180,6 +184,25 @@ def _chosen_offset(time_offset: str | float, file_offset: float, check: TimeChec
     if time_offset == "gyro":
         return check.best_offset_s, "the time check (the gyroscope against the body rates)"
     return file_offset, TIME_ALIGNMENT
+
+
+def _check_overlap(recording: PhoneRecording, capture: MotionCapture, offset: float, source: Path) -> None:
+    """Refuses a trial whose rows, at the file's offset, mostly miss the motion capture:
+    a wrong time base (iOS: the time stamps minus description.txt's BootTime)."""
+    mocap = recording.t + offset
+    inside = float(np.mean((mocap >= 0.0) & (mocap <= (capture.frames - 1) / capture.rate_hz)))
+    if inside < MINIMUM_OVERLAP:
+        boot = (
+            f", the time stamps minus description.txt's BootTime {recording.boot_time_s:.4f} s"
+            if recording.boot_time_s is not None
+            else ""
+        )
+        raise LogError(
+            f"{recording.folder}: at {source.name}'s offset {offset:+.3f} s only {100 * inside:.0f} % of the phone's "
+            f"rows (t = {recording.t[0]:.2f}-{recording.t[-1]:.2f} s{boot}) fall inside the motion capture's "
+            f"0-{(capture.frames - 1) / capture.rate_hz:.1f} s (at least {100 * MINIMUM_OVERLAP:.0f} %): the phone's "
+            "time base is not the one timeAlignment.txt was found on"
+        )
 
 
 def _fit_rotations(
@@ -228,31 +251,34 @@ def import_tyrex(
     time_offset: str | float = "file",
     calibrations: MutableMapping[tuple[str, str], SensorCalibration] | None = None,
 ) -> TyrexImport:
-    """One Android trial folder of the benchmark as a Laban log with aligned truth.
+    """One trial folder of the benchmark, Android or iOS, as a Laban log with aligned truth.
 
     Args:
-        trial: the trial folder, e.g. .../tyrex/android/Guillaume_Nexus5_NoDist_AR.
+        trial: the trial folder, e.g. .../tyrex/android/Guillaume_Nexus5_NoDist_AR or
+            .../tyrex/ios/Guillaume_iPhone5_NoDist_AR (the platform is the recorder's
+            file: record.properties or description.txt).
         qualisys: its motion capture (default: <root>/qualisys/<trial>.mat).
         day: the calibration day ("d2"); default: the trial's loadTest line, else the
             calibration recordings made the same date.
         benchmark_code: AttitudeBenchmarks.m (default: <root>/src/Benchmark/AttitudeBenchmarks.m).
-        phone_calibration_only: use the phone's own gyroscope bias and hard-iron estimates.
+        phone_calibration_only: use the phone's own gyroscope bias and hard-iron estimates
+            (iOS: its calibrated field, and the gyroscope as measured).
         time_offset: "file" (timeAlignment.txt, the default), "gyro" (the offset at
             which the gyroscope's rates match the motion capture's best) or seconds.
         calibrations: (device, day) → the own calibration of that day: fitted calibrations
             are kept there and reused (one fit per day when importing many trials).
 
     Raises:
-        LogError: a missing or damaged input (file, line and cause named), an iOS trial.
+        LogError: a missing or damaged input (file, line and cause named), phone times
+            that mostly miss the motion capture.
         ValueError: a trial whose motion cannot determine the rotations.
     """
     folder = Path(trial)
     if not folder.is_dir():
         raise LogError(f"{folder}: not a folder (expected a trial folder such as android/Guillaume_Nexus5_NoDist_AR)")
-    refuse_ios(folder)
     name = folder.name
-    android = folder.resolve().parent
-    root = android.parent
+    recordings = folder.resolve().parent
+    root = recordings.parent
     recording = read_phone(folder)
     trial_name = TrialName.parse(name)
     code = Path(benchmark_code) if benchmark_code is not None else root / BENCHMARK_CODE
@@ -260,19 +286,22 @@ def import_tyrex(
     device = _device_folder_name(recording, trial_name, entry)
     place = benchmark_place()
     if phone_calibration_only:
-        calibration = phone_calibration("--phone-calibration was given")
+        calibration = phone_calibration("--phone-calibration was given", recording.platform)
     else:
-        chosen_day, day_source = _calibration_day(day, entry, android, device, recording, code)
+        chosen_day, day_source = _calibration_day(day, entry, recordings, device, recording, code)
         known = calibrations.get((device, chosen_day)) if calibrations is not None and chosen_day else None
-        calibration = known or resolve_calibration(android, device, chosen_day, day_source, place=place)
+        calibration = known or resolve_calibration(
+            recordings, device, chosen_day, day_source, place=place, platform=recording.platform
+        )
         if calibrations is not None and chosen_day and calibration.kind == "own":
             calibrations[(device, chosen_day)] = calibration
 
     gyroscope = calibration.gyroscope(recording)
-    magnetometer = calibration.magnetometer(recording)
-    placement = place_on_rows(recording.t, recording.magnetometer_t, magnetometer)
+    magnetometer_t, magnetometer = calibration.magnetometer(recording)
+    placement = place_on_rows(recording.t, magnetometer_t, magnetometer)
     file_offset = read_number(folder / TIME_ALIGNMENT, "s added to phone time to get motion-capture time")
     capture = read_motion_capture(Path(qualisys) if qualisys is not None else root / "qualisys" / f"{name}.mat")
+    _check_overlap(recording, capture, file_offset, folder / TIME_ALIGNMENT)
     bad = _excluded_frames(capture, entry)
     integral = GyroscopeIntegral.of(recording.t, gyroscope)
     check = check_time(capture, integral, file_offset, bad)
