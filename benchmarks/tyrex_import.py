@@ -1,5 +1,5 @@
-"""What `laban import tyrex` finds on every Android trial of the smartphone benchmark,
-as the Markdown tables of docs/datasets.md, and how long the import takes.
+"""What `laban import tyrex` finds on every trial (Android and iOS) of the smartphone
+benchmark, as the Markdown tables of docs/datasets.md, and how long the import takes.
 
     python benchmarks/tyrex_import.py [--root ../shared/data/tyrex]
 """
@@ -57,12 +57,29 @@ def rows(results: list[TyrexImport]) -> list[str]:
     return lines
 
 
+def frame_rows(results: list[TyrexImport]) -> list[str]:
+    """The frame check's figures (laban.tyrex.checks) per trial."""
+    lines = [
+        "| trial | rows at rest | \\|f\\| at rest m/s² | field dip at rest ° (rows) | mean f from the room's z ° "
+        "| field dip in the levelled room ° | gyroscope fit residual |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for result in results:
+        f = result.frame_check
+        lines.append(
+            f"| {result.name.removeprefix('Guillaume_Nexus5_')} | {f.rest_rows} | {f.gravity_at_rest_ms2:.2f} "
+            f"| {f.dip_at_rest_deg:.1f} ({f.dip_rows}) | {f.room_tilt_deg:.2f} | {f.room_dip_deg:.1f} "
+            f"| {f.gyro_residual:.3f} |"
+        )
+    return lines
+
+
 def calibration_rows(calibrations: dict[tuple[str, str], SensorCalibration]) -> list[str]:
-    lines = ["| day | gyroscope (calib_gyr) | magnetometer (calib_mag) |", "|---|---|---|"]
-    for (_, day), calibration in sorted(calibrations.items()):
+    lines = ["| phone, day | gyroscope (calib_gyr) | magnetometer (calib_mag) |", "|---|---|---|"]
+    for (device, day), calibration in sorted(calibrations.items()):
         gyro = calibration.quality["gyro"].split(": ", 1)[1]
         mag = calibration.quality["mag"].split(": ", 1)[1]
-        lines.append(f"| {day} | {gyro} | {mag} |")
+        lines.append(f"| {device} {day} | {gyro} | {mag} |")
     return lines
 
 
@@ -79,6 +96,8 @@ def main() -> None:
             results.append(import_tyrex(folder, calibrations=calibrations))
     elapsed = time.perf_counter() - start
     print("\n".join(rows(results)))
+    print()
+    print("\n".join(frame_rows(results)))
     print()
     print("\n".join(calibration_rows(calibrations)))
     print()

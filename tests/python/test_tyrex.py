@@ -26,7 +26,7 @@ from laban.evaluation.broad_run import evaluate_estimators, laban_estimator
 from laban.evaluation.trial import Trial
 from laban.evaluation.tyrex import TYREX_TITLE, load_tyrex
 from laban.logfile import LogError, LogWarning, read_log
-from laban.tyrex import import_tyrex, read_catalogue
+from laban.tyrex import FrameCheckError, import_tyrex, read_catalogue
 from laban.tyrex.catalogue import BENCHMARK_CODE
 from tyrex_synthetic import GYRO_BIAS, HARD, PHONE_BIAS_ERROR, Synthetic, write_trial
 
@@ -259,6 +259,20 @@ def test_bad_motion_capture_is_named(tmp_path):
     mat.unlink()
     with pytest.raises(LogError, match=r"\.mat: no such file"):
         quiet_import(synthetic.folder)
+
+
+def test_an_android_accelerometer_in_g_is_refused(tmp_path):
+    # The frame check runs on every trial: an Android file holding g (as iOS's do) is not m/s².
+    synthetic = write_trial(tmp_path)
+    path = synthetic.folder / "accelerometer.txt"
+    numbers = np.loadtxt(path)
+    numbers[:, 1:] /= 9.80665
+    path.write_text("".join(" ".join(f"{v:.9g}" for v in row) + "\n" for row in numbers))
+    with pytest.raises(
+        FrameCheckError, match=r"accelerometer.txt: at rest .* reads 1\.00 m/s², not gravity's 9\.81"
+    ) as error:
+        quiet_import(synthetic.folder)
+    assert "accelerometer.txt as m/s² of specific force" in str(error.value)
 
 
 # --- the command ------------------------------------------------------------------------------------

@@ -1,11 +1,13 @@
-"""`laban import tyrex` on the benchmark's iOS trials.
+"""`laban import tyrex` on the benchmark's iOS trials, and the frame check every trial
+passes.
 
 A synthetic iOS trial in the exact format of the authors' loadiOSDataset.m
 (tests/python/tyrex_synthetic_ios.py: time stamps since boot and description.txt's
 BootTime, the accelerometer in g with Apple's sign, raw gyroscope and magnetometer,
 iOS's calibrated field) with a known motion, phone → rigid-body rotation C, room →
 Earth rotation E and time offset checks that the import recovers each, writes the
-truth of the known orientation and reads +g upward; bad inputs give one clear line. One real Nexus 5
+truth of the known orientation and reads +g upward; sensors that do not read as the
+importer takes them are refused; bad inputs give one clear line. One real Nexus 5
 trial, rewritten as the iOS recorder would have written it, imports to the same log
 as through the Android reader (no real iOS trial is available here).
 """
@@ -26,10 +28,13 @@ from laban.cli import main
 from laban.evaluation.broad_run import evaluate_estimators, laban_estimator
 from laban.evaluation.tyrex import TYREX_TITLE, load_tyrex
 from laban.logfile import LogError, LogWarning, read_log
-from laban.tyrex import import_tyrex, recording_platform
+from laban.tyrex import FrameCheckError, import_tyrex, recording_platform
 from laban.tyrex.catalogue import BENCHMARK_CODE
 from tyrex_synthetic import FIELD_NWU, GRAVITY, Synthetic, linear_acceleration, write_trial
 from tyrex_synthetic_ios import BOOT_S, GYRO_BIAS, STANDARD_GRAVITY, rates, write_ios_trial
+
+#: The true inclination of the synthetic field (tyrex_synthetic.DIP_DEG) and the room's true tilt.
+DIP_DEG = 61.05
 
 
 def angle_deg(a: Rotation, b: Rotation) -> np.ndarray:
@@ -130,7 +135,8 @@ def test_units_signs_and_time_base(pristine, imported):
     np.testing.assert_allclose(log.acc, -STANDARD_GRAVITY * expected, atol=1e-9)
     # ... which is the specific force: +g upward once turned by the true orientation.
     up = pristine.orientation(log.t).apply(log.acc) - linear_acceleration(log.t)
-    np.testing.assert_allclose(np.median(up, axis=0), [0.0, 0.0, GRAVITY], atol=0.02)
+    still = log.t < 2.0
+    np.testing.assert_allclose(np.median(up[still], axis=0), [0.0, 0.0, GRAVITY], atol=0.02)
     assert np.sqrt(np.mean(np.sum((up - [0.0, 0.0, GRAVITY]) ** 2, axis=1))) < 0.15  # noise and interpolation
     # The gyroscope in rad/s, its bias removed by the day's still recording.
     residual = log.gyr - rates(pristine.orientation, log.t)
@@ -145,6 +151,18 @@ def test_units_signs_and_time_base(pristine, imported):
     meta = log.meta
     assert meta["platform"] == "ios" and "BootTime 51873.2216 s" in meta["phone_clock"]
     assert "-9.80665" in meta["phone_units"] and meta["device"].startswith("Apple iPhone5")
+
+
+def test_the_frame_check_passes_with_the_known_figures(pristine, imported):
+    check = imported.frame_check
+    assert check.passed and not check.unchecked
+    assert check.gravity_at_rest_ms2 == pytest.approx(GRAVITY, abs=0.02)
+    assert check.dip_at_rest_deg == pytest.approx(DIP_DEG, abs=0.5)
+    true_tilt = np.degrees(np.linalg.norm(np.radians([-0.25, 0.4])))  # tyrex_synthetic_ios.ROOM_TO_NWU's tilt
+    assert check.room_tilt_deg == pytest.approx(true_tilt, abs=0.1)
+    assert check.room_dip_deg == pytest.approx(DIP_DEG, abs=0.5)
+    assert check.gyro_residual < 0.05  # noise only
+    assert imported.log.meta["frame_check"].endswith("passed")
 
 
 def test_the_phone_calibration_is_ios_calibrated_field_and_the_raw_gyroscope(pristine):
@@ -175,6 +193,50 @@ def test_without_any_magnetometer_calibration_the_trial_is_refused(spoiled):
     (spoiled.folder / "magnetometer-calibrated.txt").unlink()
     with pytest.raises(LogError, match=r"no calibration of the magnetometer: the phone's own is none: no magnetom"):
         quiet(spoiled.folder, phone_calibration_only=True)
+
+
+# --- the frame check refuses sensors that do not read as the importer takes them -----------------------
+
+
+@pytest.mark.parametrize(
+    ("spoil", "options", "message"),
+    [
+        # The accelerometer with the specific force's sign (as Android's), not Apple's.
+        (
+            lambda f: rewrite(f / "accelerometer.txt", np.negative),
+            {},
+            r"accelerometer.txt against magnetometer.txt: at rest the field dips -6\d\.\d° below the plane across the "
+            r"specific force.*does not read \+g upward",
+        ),
+        # The accelerometer in m/s², not g.
+        (
+            lambda f: rewrite(f / "accelerometer.txt", lambda v: v * STANDARD_GRAVITY),
+            {},
+            r"accelerometer.txt: at rest \(\d+ rows turning slower than 0.5 rad/s\) it reads 96\.\d\d m/s², not "
+            r"gravity's 9\.81 m/s²",
+        ),
+        # A gyroscope with its sign flipped: no rotation turns it onto the rigid body's rates.
+        (
+            lambda f: rewrite(f / "gyroscope.txt", np.negative),
+            {},
+            r"gyroscope.txt against the motion capture: the best rotation of its rates onto the rigid body's leaves",
+        ),
+        # iOS's calibrated field with its sign flipped: it points up where the field dips down.
+        (
+            lambda f: rewrite(f / "magnetometer-calibrated.txt", np.negative, accuracy=True),
+            {"phone_calibration_only": True},
+            r"magnetometer.txt against the motion capture: the field, turned into the levelled room by the truth, "
+            r"dips -6\d\.\d°",
+        ),
+    ],
+)
+def test_the_frame_check_refuses_the_trial(spoiled, spoil, options, message):
+    spoil(spoiled.folder)
+    with pytest.raises(FrameCheckError, match=message) as error, warnings.catch_warnings():
+        warnings.simplefilter("ignore", LogWarning)
+        import_tyrex(spoiled.folder, **options)
+    text = str(error.value)
+    assert "\n" not in text and "the trial is refused" in text and "loadiOSDataset.m" in text
 
 
 # --- bad inputs: one line naming file, line and cause ---------------------------------------------------
@@ -359,4 +421,14 @@ def test_a_real_trial_through_the_ios_reader_gives_the_android_readers_log(tyrex
     np.testing.assert_array_equal(np.all(np.isfinite(b.truth), axis=1), seen)
     q = Rotation.from_quat(a.truth[seen], scalar_first=True)
     assert angle_deg(Rotation.from_quat(b.truth[seen], scalar_first=True), q).max() < 0.05
-    assert b.meta["platform"] == "ios"
+    assert ios.frame_check.passed and b.meta["platform"] == "ios"  # type: ignore[attr-defined]
+
+
+def test_a_real_trial_with_the_accelerometers_sign_unflipped_is_refused(real_as_ios, tmp_path):
+    # A recorder that wrote the specific force where Apple's CMAccelerometerData has its negative.
+    root = tmp_path / "root"
+    shutil.copytree(real_as_ios.parents[1], root, symlinks=True)
+    folder = root / "ios" / AS_IOS
+    rewrite(folder / "accelerometer.txt", np.negative)
+    with pytest.raises(FrameCheckError, match=r"at rest the field dips -\d\d\.\d° below the plane across"):
+        _real(folder)

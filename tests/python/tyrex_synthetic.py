@@ -2,8 +2,9 @@
 exact file formats from a known motion, with known constant rotations, time offset,
 sensor errors and calibration recordings (for tests/python/test_tyrex.py).
 
-The motion: the phone (body) → NWU orientation Q(t) turns about every axis (rates to
-about 3 rad/s) while it is carried in loops, with a walking-like linear acceleration.
+The motion: the phone (body) → NWU orientation Q(t) lies still for its first 2 s (the
+frame check's rows at rest), then turns about every axis (rates to about 3 rad/s)
+while it is carried in loops, with a walking-like linear acceleration.
 The motion capture sees its rigid body, R_k = E⁻¹ Q(τ_k - offset) C⁻¹ at τ_k = k / 60 s,
 with C phone → rigid body and E room → NWU.
 """
@@ -55,11 +56,20 @@ class Synthetic:
         return orientation(t)
 
 
+STILL_S = 2.0  #: phone time until which the phone lies still, s; it starts moving over the next 2 s
+
+
+def _onset(t: np.ndarray) -> np.ndarray:
+    """0 while still, rising smoothly to 1 over 2 s."""
+    x = np.clip((np.asarray(t, dtype=float) - STILL_S) / 2.0, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
 def orientation(t: np.ndarray) -> Rotation:
     roll = 0.5 * np.sin(2 * np.pi * 0.7 * t) + 0.2 * np.sin(2 * np.pi * 1.9 * t + 1.0)
     pitch = 0.4 * np.sin(2 * np.pi * 0.45 * t + 0.3) + 0.15 * np.sin(2 * np.pi * 2.3 * t)
     yaw = 0.3 * t + 0.8 * np.sin(2 * np.pi * 0.2 * t)
-    return Rotation.from_euler("ZYX", np.column_stack([yaw, pitch, roll]))
+    return Rotation.from_euler("ZYX", np.column_stack([yaw, pitch, roll]) * _onset(t)[:, None])
 
 
 def body_rates(t: np.ndarray, step: float = 1e-4) -> np.ndarray:
@@ -68,7 +78,7 @@ def body_rates(t: np.ndarray, step: float = 1e-4) -> np.ndarray:
 
 
 def linear_acceleration(t: np.ndarray) -> np.ndarray:
-    return np.column_stack(
+    return _onset(t)[:, None] * np.column_stack(
         [1.5 * np.sin(2 * np.pi * 1.8 * t), 1.2 * np.sin(2 * np.pi * 1.8 * t + 1.3), 2.0 * np.sin(2 * np.pi * 3.6 * t)]
     )
 

@@ -139,8 +139,10 @@ def import_tyrex(
     rotations fitted to the trial applied: phone → rigid body (gyroscope against the
     capture's body rates) and room → Earth (gravity's mean direction, the field's robust
     mean heading); empty where the rigid body was not tracked. `movement` marks the rows
-    the authors score. Prints one line: samples, rate, calibration, the rotations and the
-    check of the time alignment against the gyroscope.
+    the authors score. A trial whose accelerometer does not read +g upward in m/s² in the
+    frame the gyroscope and the magnetometer share is refused. Prints one line: samples,
+    rate, calibration, the rotations and the check of the time alignment against the
+    gyroscope.
     """
     from ..logfile import write_log
     from ..tyrex import import_tyrex as convert

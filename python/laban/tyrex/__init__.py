@@ -9,11 +9,13 @@ and iOS trials as Laban logs with aligned optical truth.
 - laban.tyrex.calibrate: the day's calibration, by Laban's own fits;
 - laban.tyrex.mocap: the motion capture (QTM .mat), interpolated by slerp;
 - laban.tyrex.alignment: phone → rigid body and room → Earth, the time check;
+- laban.tyrex.checks: the frame check (+g upward in the gyroscope's and magnetometer's frame);
 - laban.tyrex.trial: all of it for one trial (``laban import tyrex``).
 """
 
 from .calibrate import SensorCalibration, benchmark_place, own_calibration, phone_calibration
 from .catalogue import CatalogueEntry, TrialName, read_catalogue
+from .checks import FrameCheck, FrameCheckError
 from .phone import ANDROID, IOS, recording_platform
 from .trial import TyrexImport, import_tyrex, refuse_input_as_output
 
@@ -21,6 +23,8 @@ __all__ = [
     "ANDROID",
     "IOS",
     "CatalogueEntry",
+    "FrameCheck",
+    "FrameCheckError",
     "SensorCalibration",
     "TrialName",
     "TyrexImport",

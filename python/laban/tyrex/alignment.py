@@ -252,6 +252,25 @@ def phone_to_body(
     return RotationFit(rotation, scatter, len(estimates), int(moving.sum()), residual, uncertainty)
 
 
+def rate_fit_residual(
+    capture: MotionCapture, gyro: GyroscopeIntegral, offset: float, bad: BoolArray | None = None
+) -> tuple[float, int]:
+    """How much of the rigid body's rates no rotation of the gyroscope's explains: the
+    RMS residual of the best (Kabsch) rotation over the intervals turning faster than
+    MOVING_RATE, as a fraction of the rates' RMS, and the intervals used (NaN, 0 with
+    fewer than 100). About 0.1-0.3 for a phone whose gyroscope shares the rigid body's
+    axes up to a rotation; about 1 for a mirrored or sign-flipped one, which no
+    rotation turns onto them."""
+    _, truth, phone, valid = _frame_rates(capture, gyro, offset, bad)
+    moving = valid & (np.linalg.norm(truth, axis=1) > MOVING_RATE)
+    if moving.sum() < 100:
+        return float("nan"), int(moving.sum())
+    a, b = truth[moving], phone[moving]
+    rotation, _ = Rotation.align_vectors(a, b)
+    residual = _rms(np.linalg.norm(a - rotation.apply(b), axis=1))
+    return residual / _rms(np.linalg.norm(a, axis=1)), int(moving.sum())
+
+
 # --- room → Earth --------------------------------------------------------------------------------
 
 

@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 from .alignment import MOVING_RATE, WINDOW_S, HeadingFit, RotationFit, TimeCheck
 from .calibrate import SensorCalibration
 from .catalogue import SCORED_WINDOW_S, CatalogueEntry, TrialName
+from .checks import FrameCheck
 from .mocap import MotionCapture
 from .phone import ANDROID, STANDARD_GRAVITY, PhoneRecording, Placement
 
@@ -102,6 +103,7 @@ def log_metadata(
     body: RotationFit,
     tilt: RotationFit,
     heading: HeadingFit,
+    frames: FrameCheck,
 ) -> dict[str, object]:
     """The metadata lines of an imported trial's log."""
     start, end = SCORED_WINDOW_S
@@ -130,6 +132,7 @@ def log_metadata(
             "time_check": check.text(),
             "time_check_offset_s": round(check.best_offset_s, 5),
             **_rotations(body, tilt, heading),
+            "frame_check": frames.text(),
             "excluded_intervals_s": _excluded(entry),
             "movement": f"1 on the rows the authors score: motion-capture time in [{start:g}, {end:g}] s, outside "
             "the excluded intervals, truth present",

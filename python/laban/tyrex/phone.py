@@ -38,7 +38,9 @@ iOS (the authors' loadiOSDataset.m, written for the recorders gtr4sl and SensLog
 
 ``attitude.txt`` (iOS) and ``rotation-vector.txt`` (Android), the phone's own
 orientation, are not read. The three sensors share the phone's axes on both
-platforms (x right, y up the screen, z out of it), so no axis is permuted.
+platforms (x right, y up the screen, z out of it), so no axis is permuted: the
+importer checks on every trial that the accelerometer reads +g upward in the frame
+the gyroscope and the magnetometer share (laban.tyrex.checks).
 
 Time base: the gyroscope's own samples. The estimators integrate the gyroscope, so
 its readings are kept exactly as measured, each row with its real, irregular time

@@ -10,6 +10,10 @@ from the trial applied (laban.tyrex.alignment), empty where the rigid body was n
 tracked at either neighbouring frame and outside the capture; ``movement`` is 1 on
 the rows the authors score (motion-capture time in [0, 120] s, outside the
 intervals AttitudeBenchmarks.m excludes for that trial, truth present).
+
+Every trial passes the frame check (laban.tyrex.checks) or is refused: the
+accelerometer reads +g upward in m/s² in the frame the gyroscope and the
+magnetometer share, and the truth is built in that frame.
 """
 
 from __future__ import annotations
@@ -31,11 +35,13 @@ from .alignment import (
     TimeCheck,
     check_time,
     phone_to_body,
+    rate_fit_residual,
     room_heading,
     room_vertical,
 )
 from .calibrate import SensorCalibration, benchmark_place, day_from_dates, phone_calibration, resolve_calibration
 from .catalogue import BENCHMARK_CODE, SCORED_WINDOW_S, CatalogueEntry, TrialName, read_catalogue
+from .checks import FrameCheck, check_frames, refuse_failed
 from .metadata import log_metadata
 from .mocap import MotionCapture, read_motion_capture
 from .phone import PhoneRecording, Placement, place_on_rows, read_phone
@@ -64,6 +70,7 @@ class TyrexImport:
     phone_to_body: RotationFit  #: C
     room_tilt: RotationFit  #: T, room → levelled room
     room_heading: HeadingFit  #: levelled room → NWU
+    frame_check: FrameCheck  #: the accelerometer +g upward in the gyroscope's and magnetometer's frame
     inputs: list[Path] = field(default_factory=list)  #: every file read
 
     @property
@@ -269,6 +276,8 @@ def import_tyrex(
             are kept there and reused (one fit per day when importing many trials).
 
     Raises:
+        FrameCheckError: the accelerometer does not read +g upward in m/s² in the frame
+            the gyroscope and the magnetometer share (laban.tyrex.checks).
         LogError: a missing or damaged input (file, line and cause named), phone times
             that mostly miss the motion capture.
         ValueError: a trial whose motion cannot determine the rotations.
@@ -313,6 +322,21 @@ def import_tyrex(
             f"{name}: timeAlignment.txt disagrees with the gyroscope: {check.text()}", LogWarning, stacklevel=2
         )
     body, tilt, heading = _fit_rotations(name, recording, placement, capture, integral, check, bad, place.gravity_ms2)
+    frames = check_frames(
+        accelerometer=recording.accelerometer,
+        gyroscope=gyroscope,
+        magnetometer_rows=placement.rows,
+        gyro_residual=rate_fit_residual(capture, integral, check.best_offset_s, bad)[0],
+        tilt=tilt,
+        heading=heading,
+        gravity_ms2=place.gravity_ms2,
+        inclination_deg=place.inclination_deg,
+    )
+    refuse_failed(frames, folder, recording.platform)
+    if frames.unchecked:
+        warnings.warn(
+            f"{name}: the frame check could not check {'; '.join(frames.unchecked)}", LogWarning, stacklevel=2
+        )
     room_to_nwu = heading.rotation * tilt.rotation
 
     mocap_time = recording.t + offset
@@ -336,6 +360,7 @@ def import_tyrex(
         body=body,
         tilt=tilt,
         heading=heading,
+        frames=frames,
     )
     log = Log(
         t=recording.t,
@@ -349,4 +374,4 @@ def import_tyrex(
     inputs = [*recording.files, folder / TIME_ALIGNMENT, capture.path, *calibration.files]
     if code.is_file():
         inputs.append(code)
-    return TyrexImport(log, name, trial_name, entry, calibration, offset, check, body, tilt, heading, inputs)
+    return TyrexImport(log, name, trial_name, entry, calibration, offset, check, body, tilt, heading, frames, inputs)
