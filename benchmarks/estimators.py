@@ -249,11 +249,13 @@ def tyrex_markdown(report: BroadReport, reference: str = "VQF 9D") -> list[str]:
     names = report.estimators
     overall = report.groups["all"]
     base = overall.get(reference)
+    phones = sorted({name.split("_")[1] for name in report.trials if name.count("_") >= 3})
     lines = [
         "",
         "## Orientation estimators on the tyrex smartphone benchmark",
         "",
-        "The Android trials in ../shared/data/tyrex (T. Michel, P. Genevès, H. Fourati, N. Layaïda, *On Attitude "
+        f"The {len(report.trials)} trials ({', '.join(phones)}) of the smartphone benchmark (T. Michel, P. Genevès, "
+        "H. Fourati, N. Layaïda, *On Attitude "
         "Estimation with Smartphones*, PerCom 2017, CeCILL 2.1), imported by `laban import tyrex` (docs/datasets.md): "
         "RMSE over the samples the authors score, mean over trials, degrees; truth to magnetic north. Laban's "
         "estimators take the phone's per-sample dt, the references its median period.",
