@@ -34,15 +34,17 @@ from references import REFERENCES
 from laban import geometry, twin
 from laban.calibration import calibrate_log
 from laban.estimators import FILTERS, estimate, settings_for
-from laban.evaluation.broad import BroadTrial, load_broad
+from laban.evaluation.broad import BroadTrial
 from laban.evaluation.broad_run import BROAD_TITLE, BroadReport, evaluate_estimators
 from laban.evaluation.logs import log_errors
 from laban.evaluation.trial import Trial
-from laban.evaluation.tyrex import TYREX_TITLE, load_tyrex
 
 #: Laban's estimators, then the references, by the names the tables use.
 LABAN_NAMES = {"seed": "Laban seed", "laban": "Laban laban", "smooth": "Laban smooth"}
-SCENARIOS = ("static", "tour", "rotations", "random", "vibration", "accel-bursts", "magnetic-disturbance")
+SCENARIOS = (
+    "static", "tour", "rotations", "random", "vibration", "accel-bursts", "magnetic-disturbance",
+    "shaking", "walking", "running", "swing", "vehicle",
+)  # fmt: skip
 #: (gyroscope rad/s, accelerometer m/s², magnetometer µT or None, sample period s (one, or one per sample),
 #: declination °) → body → NWU
 Runner = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray | float, float], np.ndarray]
@@ -108,17 +110,6 @@ def trial_report(trials: Sequence[Trial], estimators: dict[str, Runner], title: 
 
     runs = {name: on_trial(run) for name, run in estimators.items()}
     return evaluate_estimators(runs, trials, progress=True, title=title)
-
-
-def broad_report(directory: Path, estimators: dict[str, Runner]) -> tuple[BroadReport, list[BroadTrial]]:
-    trials = load_broad(directory)
-    return trial_report(trials, estimators), trials
-
-
-def tyrex_report(root: Path, estimators: dict[str, Runner], time_offset: str = "file") -> BroadReport:
-    """The estimators over the tyrex trials under `root` (imported by laban.tyrex)."""
-    trials = load_tyrex(root, time_offset=time_offset, progress=True)
-    return trial_report(trials, estimators, TYREX_TITLE)
 
 
 def speed(estimators: dict[str, Runner], trial: BroadTrial) -> dict[str, float]:

@@ -199,32 +199,41 @@ def report(rows: list[Row], sizes: str, estimator_lines: list[str]) -> str:
 
 
 def estimator_sections(
-    broad_dir: Path, figures: Path, seeds: tuple[int, ...], duration: float, tyrex_dir: Path | None = None
+    broad_dir: Path, tyrex_dir: Path, figures: Path, seeds: tuple[int, ...], duration: float
 ) -> list[str]:
-    """The estimators against the reference filters (benchmarks/estimators.py)."""
+    """The estimators against the reference filters (benchmarks/estimators.py): the
+    validation first (benchmarks/validation.py), then BROAD, tyrex and the twin."""
     import estimators
+    import validation
+
+    from laban.evaluation.broad import load_broad
+    from laban.evaluation.tyrex import TYREX_TITLE, load_tyrex
 
     everyone = estimators.runners()
-    tyrex_lines: list[str] = []
-    if tyrex_dir is not None:
-        tyrex = estimators.tyrex_report(tyrex_dir, everyone)
-        print(tyrex.text())
-        tyrex_lines = estimators.tyrex_markdown(tyrex)
-    report_, trials = estimators.broad_report(broad_dir, everyone)
-    speeds = estimators.speed(everyone, trials[0])
+    broad_trials = load_broad(broad_dir)
+    tyrex_trials = load_tyrex(tyrex_dir, progress=True)
+    report_ = estimators.trial_report(broad_trials, everyone)
+    tyrex = estimators.trial_report(tyrex_trials, everyone, TYREX_TITLE)
+    print(report_.text())
+    print(tyrex.text())
+    datasets = [
+        validation.Dataset("BROAD", list(broad_trials), validation.broad_fold),
+        validation.Dataset("tyrex", list(tyrex_trials), validation.tyrex_fold),
+    ]
+    lines = validation.section(datasets, [report_, tyrex])
+    speeds = estimators.speed(everyone, broad_trials[0])
     scores = estimators.simulated(seeds, duration, everyone)
     targets = ("accel-bursts", "magnetic-disturbance")
     ideal = estimators.simulated(seeds, duration, everyone, targets, ideal=True)
     figures.mkdir(parents=True, exist_ok=True)
     broad_plot = estimators.plot_broad(report_, figures / "broad-groups.png")
     twin_plot = estimators.plot_simulated(scores, figures / "twin-scenarios.png")
-    lines = estimators.broad_markdown(report_, speeds)
+    lines += estimators.broad_markdown(report_, speeds)
     lines += ["", f"![BROAD per group]({broad_plot.relative_to(figures.parent).as_posix()})"]
+    lines += [""] + estimators.tyrex_markdown(tyrex)
     lines += estimators.simulated_markdown(scores, seeds, duration)
     lines += estimators.ideal_markdown(ideal)
     lines += ["", f"![Twin scenarios]({twin_plot.relative_to(figures.parent).as_posix()})", ""]
-    lines += tyrex_lines
-    print(report_.text())
     return lines
 
 
@@ -257,11 +266,8 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=60.0, help="seconds per twin scenario")
     parser.add_argument("--jobs", type=int, default=2, help="simavr runs at a time (the ATmega328P section)")
     args = parser.parse_args()
-    import validation
-
-    sections = validation.section(args.broad, args.tyrex)
-    sections += estimator_sections(
-        args.broad, args.output.parent / "benchmarks", tuple(args.seeds), args.duration, args.tyrex
+    sections = estimator_sections(
+        args.broad, args.tyrex, args.output.parent / "benchmarks", tuple(args.seeds), args.duration
     )
     sections += avr_section(args.jobs)
     rows = (

@@ -31,6 +31,7 @@ import numpy as np
 
 from laban.estimators import LabanFilterSettings, SmoothFilterSettings, estimate
 from laban.estimators.settings import EstimatorSettings
+from laban.evaluation.broad_run import BroadReport
 from laban.evaluation.metrics import orientation_errors, rmse
 from laban.evaluation.trial import Trial
 
@@ -272,31 +273,27 @@ def markdown(
     return lines
 
 
-def section(broad_dir: object, tyrex_dir: object) -> list[str]:
-    """Loads the two datasets, runs the reference filters and the previous estimators on
-    them, validates laban and smooth, and returns the report's lines (printing progress)."""
-    from pathlib import Path
+def scores_from(report: BroadReport) -> dict[str, Scores]:
+    """Per estimator, per trial (total, heading, inclination) of a report already run."""
+    out: dict[str, Scores] = {}
+    for trial, cells in report.trials.items():
+        for name, summary in cells.items():
+            out.setdefault(name, {})[trial] = np.array([summary.total, summary.heading, summary.inclination])
+    return out
 
-    import estimators
+
+def section(datasets: Sequence[Dataset], reports: Sequence[BroadReport]) -> list[str]:
+    """Validates laban and smooth over the datasets; the reference filters' scores come
+    from reports already run on the same trials, and the previous estimators run here.
+    Returns the report's lines (printing progress)."""
     import previous
 
-    from laban.evaluation.broad import load_broad
-    from laban.evaluation.tyrex import load_tyrex
-
-    datasets = [
-        Dataset("BROAD", list(load_broad(Path(str(broad_dir)))), broad_fold),
-        Dataset("tyrex", list(load_tyrex(Path(str(tyrex_dir)), progress=True)), tyrex_fold),
-    ]
     trials = [t for d in datasets for t in d.trials]
     references: dict[str, Scores] = {}
-    for label, runner in estimators.runners().items():
-        if label.startswith("Laban"):
-            continue
-        references[label] = {
-            t.name: score(t, runner(t.gyroscope, t.accelerometer, t.magnetometer, t.dt, 0.0)) for t in trials
-        }
-        means = [f"{d.name} {mean_total(references[label], [t.name for t in d.trials]):.3f}°" for d in datasets]
-        print(f"validation, {label}: " + ", ".join(means))
+    for report in reports:
+        for name, per_trial in scores_from(report).items():
+            if not name.startswith("Laban"):
+                references.setdefault(name, {}).update(per_trial)
     reference_for = {"laban": "VQF 9D", "smooth": "VQF offline"}
     missing = [r for r in reference_for.values() if r not in references]
     if missing:

@@ -75,13 +75,15 @@ class LogWarning(UserWarning):
     """Something in a log was repaired (e.g. a truncated last line dropped)."""
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Log:
-    """A recording in memory. Arrays have one row per sample."""
+    """A recording in memory. Arrays have one row per sample. Built by keyword only, the
+    sensors in the order every estimator takes them: gyr, acc, mag (a swap of two
+    (N, 3) arrays would otherwise pass silently)."""
 
     t: FloatArray  #: (N,) s, strictly increasing
-    acc: FloatArray  #: (N, 3) m/s², body frame
     gyr: FloatArray  #: (N, 3) rad/s, body frame
+    acc: FloatArray  #: (N, 3) m/s², body frame
     mag: FloatArray | None = None  #: (N, 3) µT, body frame; NaN rows: no new sample
     truth: FloatArray | None = None  #: (N, 4) true body → NWU quaternions (w, x, y, z)
     quaternion: FloatArray | None = None  #: (N, 4) estimated body → NWU quaternions

@@ -88,6 +88,38 @@ def test_linear_acceleration_does_not_tilt_laban():
     assert np.nanmax(seed_inclination) > 5 * np.nanmax(laban_inclination)
 
 
+def _earth_frame_floor(sim: twin.Simulation, time_constant: float) -> float:
+    """RMS tilt of the accelerometer turned into the Earth frame by the *true* orientation
+    (scipy) and low-passed by two first-order stages of time_constant/2 each: what a
+    filter that averages gravity in an inertial frame over that time can do at best when
+    the acceleration does not average out (turns, a held curve). Degrees, after 5 s."""
+    log = sim.log
+    earth = Rotation.from_quat(log.truth[:, [1, 2, 3, 0]]).apply(log.acc)
+    dt = np.diff(log.t, prepend=log.t[0])
+    stage1 = earth[0].copy()
+    stage2 = earth[0].copy()
+    tilt = np.empty(len(earth))
+    for k, (value, step) in enumerate(zip(earth, dt, strict=True)):
+        gain = min(1.0, 2.0 * step / time_constant)
+        stage1 += gain * (value - stage1)
+        stage2 += gain * (stage1 - stage2)
+        tilt[k] = np.degrees(np.arctan2(np.hypot(stage2[0], stage2[1]), stage2[2]))
+    return float(np.sqrt(np.mean(tilt[log.t > 5.0] ** 2)))
+
+
+@pytest.mark.parametrize("scenario", ["shaking", "walking", "running", "swing", "vehicle"])
+def test_translation_with_rotation_costs_laban_no_more_than_physics(scenario):
+    """The twin's strong translation with rotation (issue 8: held-back recordings where the
+    previous estimator lost 2-5°): laban's inclination comes within 25 % (and 0.3° of
+    noise) of the floor that low-pass filtering gravity in the true Earth frame with the
+    same time constant sets, and its heading stays within 1.5° RMS."""
+    sim = ideal(scenario, 60.0)
+    inclination, heading, _, _ = errors(sim, run(sim, "laban"))
+    floor = _earth_frame_floor(sim, LabanFilterSettings().accel_time_constant)
+    assert inclination < 1.25 * floor + 0.3, (scenario, inclination, floor)
+    assert heading < 1.5, (scenario, heading)
+
+
 def test_magnetic_disturbance_heading_holds_and_recovers():
     """Ferrous objects pass by (15-40 µT): laban keeps heading within 3° throughout, and
     5 s after each pass (the twin's event list) it is back within 1°."""
