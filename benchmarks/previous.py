@@ -30,6 +30,17 @@ void PreviousLaban(const float *g, const float *a, const float *m, const float *
     LabanAhrsInitialise(&state, &LabanAhrsDefaultSettings);
     LabanAhrsRun(&state, g, a, m, dt, 1, n, q);
 }
+void PreviousLabanStates(const float *g, const float *a, const float *m, const float *dt, size_t n, float *q,
+                         float *states) {
+    /* Per sample: the push weight (the share of the tilt gain kept) and the field weight. */
+    LabanAhrs state;
+    LabanAhrsInitialise(&state, &LabanAhrsDefaultSettings);
+    for (size_t k = 0; k < n; k++) {
+        LabanAhrsRun(&state, &g[3 * k], &a[3 * k], &m[3 * k], &dt[k], 1, 1, &q[4 * k]);
+        states[2 * k] = state.pushWeight;
+        states[2 * k + 1] = state.fieldWeight;
+    }
+}
 int PreviousSmooth(const float *g, const float *a, const float *m, const float *dt, size_t n, float *q) {
     float *work = malloc(sizeof(float) * LabanSmoothWorkspaceSize(n));
     if (work == NULL) return 0;
@@ -80,6 +91,24 @@ def _caller(function: Callable[..., int | None]) -> Estimator:
         return out.astype(np.float64)
 
     return run
+
+
+def laban_states(
+    library: ctypes.CDLL, gyr: np.ndarray, acc: np.ndarray, mag: np.ndarray, dt: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The previous laban's quaternions (N, 4) and, per sample, its push weight and its
+    field weight (N, 2): the states that the diagnosis plots show."""
+    floats = ctypes.POINTER(ctypes.c_float)
+    arrays = [np.ascontiguousarray(x, dtype=np.float32) for x in (gyr, acc, mag, dt)]
+    out = np.zeros((len(arrays[0]), 4), dtype=np.float32)
+    states = np.zeros((len(arrays[0]), 2), dtype=np.float32)
+    library.PreviousLabanStates(
+        *[a.ctypes.data_as(floats) for a in arrays],
+        ctypes.c_size_t(len(out)),
+        out.ctypes.data_as(floats),
+        states.ctypes.data_as(floats),
+    )
+    return out.astype(np.float64), states.astype(np.float64)
 
 
 def estimators() -> tuple[dict[str, Estimator], tempfile.TemporaryDirectory[str]]:

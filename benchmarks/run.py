@@ -19,16 +19,18 @@ import platform
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 import laban
+from laban.evaluation.trial import Trial
 from laban.geometry import wrap_180
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the sibling modules (estimators, references)
+from estimators import Runner
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -234,7 +236,42 @@ def estimator_sections(
     lines += estimators.simulated_markdown(scores, seeds, duration)
     lines += estimators.ideal_markdown(ideal)
     lines += ["", f"![Twin scenarios]({twin_plot.relative_to(figures.parent).as_posix()})", ""]
+    lines += diagnosis_section(broad_trials, tyrex_trials, everyone, figures)
     return lines
+
+
+#: The trials where the previous laban lost most against VQF: BROAD's fast translation,
+#: tyrex's running with the phone in hand.
+DIAGNOSIS_TRIALS = ("15_undisturbed_fast_translation_A", "Guillaume_Nexus5_NoDist_RunningHand")
+
+
+def diagnosis_section(
+    broad: Sequence[Trial], tyrex: Sequence[Trial], everyone: dict[str, Runner], figures: Path
+) -> list[str]:
+    """The states over time on the trials where the previous estimator failed
+    (benchmarks/diagnosis.py)."""
+    import diagnosis
+
+    chosen = [t for t in [*broad, *tyrex] if t.name in DIAGNOSIS_TRIALS]
+    if "VQF 9D" not in everyone or not chosen:
+        return []
+    run = everyone["VQF 9D"]
+    vqf = {t.name: run(t.gyroscope, t.accelerometer, t.magnetometer, t.dt, 0.0) for t in chosen}
+    try:
+        paths = diagnosis.plots_for(chosen, vqf, figures)
+    except RuntimeError as error:
+        print(f"the diagnosis plots are left out: {error}")
+        return []
+    lines = [
+        "## Where the previous estimator failed",
+        "",
+        "The trials where the previous laban lost most against VQF: the errors of the previous laban, today's and "
+        "VQF over time, the previous laban's push and field weights, today's rest and disturbance verdicts, and "
+        "the accelerometer's norm (docs/estimators.md says what each shows).",
+        "",
+    ]
+    lines += [f"![{p.stem}]({p.relative_to(figures.parent).as_posix()})" for p in paths]
+    return lines + [""]
 
 
 def avr_section(jobs: int) -> list[str]:
