@@ -19,16 +19,18 @@ import platform
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 import laban
+from laban.evaluation.trial import Trial
 from laban.geometry import wrap_180
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the sibling modules (estimators, references)
+from estimators import Runner
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -199,33 +201,77 @@ def report(rows: list[Row], sizes: str, estimator_lines: list[str]) -> str:
 
 
 def estimator_sections(
-    broad_dir: Path, figures: Path, seeds: tuple[int, ...], duration: float, tyrex_dir: Path | None = None
+    broad_dir: Path, tyrex_dir: Path, figures: Path, seeds: tuple[int, ...], duration: float
 ) -> list[str]:
-    """The estimators against the reference filters (benchmarks/estimators.py)."""
+    """The estimators against the reference filters (benchmarks/estimators.py): the
+    validation first (benchmarks/validation.py), then BROAD, tyrex and the twin."""
     import estimators
+    import validation
+
+    from laban.evaluation.broad import load_broad
+    from laban.evaluation.tyrex import TYREX_TITLE, load_tyrex
 
     everyone = estimators.runners()
-    tyrex_lines: list[str] = []
-    if tyrex_dir is not None:
-        tyrex = estimators.tyrex_report(tyrex_dir, everyone)
-        print(tyrex.text())
-        tyrex_lines = estimators.tyrex_markdown(tyrex)
-    report_, trials = estimators.broad_report(broad_dir, everyone)
-    speeds = estimators.speed(everyone, trials[0])
+    broad_trials = load_broad(broad_dir)
+    tyrex_trials = load_tyrex(tyrex_dir, progress=True)
+    report_ = estimators.trial_report(broad_trials, everyone)
+    tyrex = estimators.trial_report(tyrex_trials, everyone, TYREX_TITLE)
+    print(report_.text())
+    print(tyrex.text())
+    datasets = [
+        validation.Dataset("BROAD", list(broad_trials), validation.broad_fold),
+        validation.Dataset("tyrex", list(tyrex_trials), validation.tyrex_fold),
+    ]
+    lines = validation.section(datasets, [report_, tyrex])
+    speeds = estimators.speed(everyone, broad_trials[0])
     scores = estimators.simulated(seeds, duration, everyone)
     targets = ("accel-bursts", "magnetic-disturbance")
     ideal = estimators.simulated(seeds, duration, everyone, targets, ideal=True)
     figures.mkdir(parents=True, exist_ok=True)
     broad_plot = estimators.plot_broad(report_, figures / "broad-groups.png")
     twin_plot = estimators.plot_simulated(scores, figures / "twin-scenarios.png")
-    lines = estimators.broad_markdown(report_, speeds)
+    lines += estimators.broad_markdown(report_, speeds)
     lines += ["", f"![BROAD per group]({broad_plot.relative_to(figures.parent).as_posix()})"]
+    lines += [""] + estimators.tyrex_markdown(tyrex)
     lines += estimators.simulated_markdown(scores, seeds, duration)
     lines += estimators.ideal_markdown(ideal)
     lines += ["", f"![Twin scenarios]({twin_plot.relative_to(figures.parent).as_posix()})", ""]
-    lines += tyrex_lines
-    print(report_.text())
+    lines += diagnosis_section(broad_trials, tyrex_trials, everyone, figures)
     return lines
+
+
+#: The trials where the previous laban lost most against VQF: BROAD's fast translation,
+#: tyrex's running with the phone in hand.
+DIAGNOSIS_TRIALS = ("15_undisturbed_fast_translation_A", "Guillaume_Nexus5_NoDist_RunningHand")
+
+
+def diagnosis_section(
+    broad: Sequence[Trial], tyrex: Sequence[Trial], everyone: dict[str, Runner], figures: Path
+) -> list[str]:
+    """The states over time on the trials where the previous estimator failed
+    (benchmarks/diagnosis.py)."""
+    import diagnosis
+
+    chosen = [t for t in [*broad, *tyrex] if t.name in DIAGNOSIS_TRIALS]
+    if "VQF 9D" not in everyone or not chosen:
+        return []
+    run = everyone["VQF 9D"]
+    vqf = {t.name: run(t.gyroscope, t.accelerometer, t.magnetometer, t.dt, 0.0) for t in chosen}
+    try:
+        paths = diagnosis.plots_for(chosen, vqf, figures)
+    except RuntimeError as error:
+        print(f"the diagnosis plots are left out: {error}")
+        return []
+    lines = [
+        "## Where the previous estimator failed",
+        "",
+        "The trials where the previous laban lost most against VQF: the errors of the previous laban, today's and "
+        "VQF over time, the previous laban's push and field weights, today's rest and disturbance verdicts, and "
+        "the accelerometer's norm (docs/estimators.md says what each shows).",
+        "",
+    ]
+    lines += [f"![{p.stem}]({p.relative_to(figures.parent).as_posix()})" for p in paths]
+    return lines + [""]
 
 
 def avr_section(jobs: int) -> list[str]:
@@ -251,14 +297,14 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5, help="repeats per timing (best kept)")
     parser.add_argument("--broad", type=Path, default=ROOT.parent / "shared/data/broad", help="BROAD trials")
     parser.add_argument(
-        "--tyrex", type=Path, default=None, help="also the tyrex smartphone trials under this root (opt-in)"
+        "--tyrex", type=Path, default=ROOT.parent / "shared/data/tyrex", help="tyrex smartphone trials (root)"
     )
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3], help="twin boards (seeds)")
     parser.add_argument("--duration", type=float, default=60.0, help="seconds per twin scenario")
     parser.add_argument("--jobs", type=int, default=2, help="simavr runs at a time (the ATmega328P section)")
     args = parser.parse_args()
     sections = estimator_sections(
-        args.broad, args.output.parent / "benchmarks", tuple(args.seeds), args.duration, args.tyrex
+        args.broad, args.tyrex, args.output.parent / "benchmarks", tuple(args.seeds), args.duration
     )
     sections += avr_section(args.jobs)
     rows = (

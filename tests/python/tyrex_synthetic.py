@@ -2,14 +2,16 @@
 exact file formats from a known motion, with known constant rotations, time offset,
 sensor errors and calibration recordings (for tests/python/test_tyrex.py).
 
-The motion: the phone (body) → NWU orientation Q(t) turns about every axis (rates to
-about 3 rad/s) while it is carried in loops, with a walking-like linear acceleration.
+The motion: the phone (body) → NWU orientation Q(t) lies still for its first 2 s (the
+frame check's rows at rest), then turns about every axis (rates to about 3 rad/s)
+while it is carried in loops, with a walking-like linear acceleration.
 The motion capture sees its rigid body, R_k = E⁻¹ Q(τ_k - offset) C⁻¹ at τ_k = k / 60 s,
 with C phone → rigid body and E room → NWU.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -54,11 +56,20 @@ class Synthetic:
         return orientation(t)
 
 
+STILL_S = 2.0  #: phone time until which the phone lies still, s; it starts moving over the next 2 s
+
+
+def _onset(t: np.ndarray) -> np.ndarray:
+    """0 while still, rising smoothly to 1 over 2 s."""
+    x = np.clip((np.asarray(t, dtype=float) - STILL_S) / 2.0, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
 def orientation(t: np.ndarray) -> Rotation:
     roll = 0.5 * np.sin(2 * np.pi * 0.7 * t) + 0.2 * np.sin(2 * np.pi * 1.9 * t + 1.0)
     pitch = 0.4 * np.sin(2 * np.pi * 0.45 * t + 0.3) + 0.15 * np.sin(2 * np.pi * 2.3 * t)
     yaw = 0.3 * t + 0.8 * np.sin(2 * np.pi * 0.2 * t)
-    return Rotation.from_euler("ZYX", np.column_stack([yaw, pitch, roll]))
+    return Rotation.from_euler("ZYX", np.column_stack([yaw, pitch, roll]) * _onset(t)[:, None])
 
 
 def body_rates(t: np.ndarray, step: float = 1e-4) -> np.ndarray:
@@ -67,7 +78,7 @@ def body_rates(t: np.ndarray, step: float = 1e-4) -> np.ndarray:
 
 
 def linear_acceleration(t: np.ndarray) -> np.ndarray:
-    return np.column_stack(
+    return _onset(t)[:, None] * np.column_stack(
         [1.5 * np.sin(2 * np.pi * 1.8 * t), 1.2 * np.sin(2 * np.pi * 1.8 * t + 1.3), 2.0 * np.sin(2 * np.pi * 3.6 * t)]
     )
 
@@ -170,11 +181,32 @@ def write_trial(
     (folder / "gyroscope.txt").write_text("".join(lines))
     (folder / "timeAlignment.txt").write_text(f"  {offset + file_offset_error:.7e}\n")
 
-    frames = int(40.0 * FRAME_RATE)
-    tau = np.arange(frames) / FRAME_RATE
-    rigid = room_to_nwu.inv() * orientation(tau - offset) * phone_to_body.inv()
-    columns = rigid.as_matrix().transpose(0, 2, 1).reshape(frames, 9).T  # column-major per frame
     untracked = (20.0, 20.5)
+    write_capture(root, name, orientation, offset, phone_to_body, room_to_nwu, untracked)
+    if not (android / f"calib_gyr_Nexus5_{day}").exists():
+        write_calibrations(android, day)
+    excluded = (30.0, 31.0)
+    if catalogue:
+        write_catalogue_line(root, name, "Nexus5", f"N5{day}", excluded)
+    return Synthetic(root, name, folder, offset, phone_to_body, room_to_nwu, heading, untracked, excluded)
+
+
+def write_capture(
+    root: Path,
+    name: str,
+    motion: Callable[[np.ndarray], Rotation],
+    offset: float,
+    phone_to_body: Rotation,
+    room_to_nwu: Rotation,
+    untracked: tuple[float, float],
+    seconds: float = 40.0,
+) -> None:
+    """qualisys/<name>.mat as QTM exports it: the rigid body R_k = E⁻¹ Q(τ_k - offset) C⁻¹
+    at τ_k = k / 60 s, NaN over `untracked` (s of motion-capture time)."""
+    frames = int(seconds * FRAME_RATE)
+    tau = np.arange(frames) / FRAME_RATE
+    rigid = room_to_nwu.inv() * motion(tau - offset) * phone_to_body.inv()
+    columns = rigid.as_matrix().transpose(0, 2, 1).reshape(frames, 9).T  # column-major per frame
     columns[:, (tau >= untracked[0]) & (tau <= untracked[1])] = np.nan
     capture = {
         "File": "synthetic.qtm",
@@ -184,17 +216,16 @@ def write_trial(
     }
     (root / "qualisys").mkdir(exist_ok=True)
     scipy.io.savemat(root / "qualisys" / f"{name}.mat", {name: capture})
-    if not (android / f"calib_gyr_Nexus5_{day}").exists():
-        write_calibrations(android, day)
-    excluded = (30.0, 31.0)
-    if catalogue:
-        code = root / "src" / "Benchmark"
-        code.mkdir(parents=True, exist_ok=True)
-        dist = "true" if "_Dist_" in name else "false"
-        with (code / "AttitudeBenchmarks.m").open("a") as handle:
-            handle.write(
-                "% a comment line: obj.loadTest('Ignored', 'x', 'Nexus5', false, 'ar', [], 'N5d9');\n"
-                f"            obj.datasets{{end + 1}} = obj.loadTest('{name}', 'synth', 'Nexus5', {dist}, 'ar', "
-                f"[{excluded[0]} {excluded[1]}], 'N5{day}');\n"
-            )
-    return Synthetic(root, name, folder, offset, phone_to_body, room_to_nwu, heading, untracked, excluded)
+
+
+def write_catalogue_line(root: Path, name: str, device: str, calibration: str, excluded: tuple[float, float]) -> None:
+    """Appends the trial's loadTest line (and a commented one) to src/Benchmark/AttitudeBenchmarks.m."""
+    code = root / "src" / "Benchmark"
+    code.mkdir(parents=True, exist_ok=True)
+    dist = "true" if "_Dist_" in name else "false"
+    with (code / "AttitudeBenchmarks.m").open("a") as handle:
+        handle.write(
+            f"% a comment line: obj.loadTest('Ignored', 'x', '{device}', false, 'ar', [], '{calibration[:2]}d9');\n"
+            f"            obj.datasets{{end + 1}} = obj.loadTest('{name}', 'synth', '{device}', {dist}, 'ar', "
+            f"[{excluded[0]} {excluded[1]}], '{calibration}');\n"
+        )
