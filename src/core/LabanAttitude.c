@@ -6,44 +6,8 @@
 
 #include <float.h>
 
+#include "LabanAngle.h"
 #include "LabanVector.h"
-
-/*
- * atan2(y, x) in degrees, [-180, 180], as C's atan2 gives in every quadrant and for
- * signed zeros, without libm: the octant by symmetry, within it t = the smaller of
- * |y|, |x| over the larger, above tan(π/8) moved by 45° as (t - 1)/(t + 1) (one division
- * either way), and Cephes' atanf polynomial for |t| <= tan(π/8) with the factor 180/π
- * folded into its coefficients. Within 2.4 ulp of the result in degrees (atan2f and a
- * product by 180/π: within 3.9).
- */
-static float Atan2Degrees(const float y, const float x) {
-    const float ay = fabsf(y);
-    const float ax = fabsf(x);
-    const bool swap = ay > ax;
-    const float smaller = swap ? ax : ay;
-    const float larger = swap ? ay : ax;
-    float a = 0.0f;
-    if (larger > 0.0f) {
-        float base = 0.0f;
-        float numerator = smaller;
-        float denominator = larger;
-        if (smaller > 0.414213562f * larger) {
-            base = 45.0f;
-            numerator = smaller - larger;
-            denominator = smaller + larger;
-        }
-        const float t = numerator / denominator;
-        const float z = t * t;
-        a = base + t * (57.2957802f + z * (-19.0983734f + z * (11.4463854f + z * (-7.95132828f + z * 4.61445570f))));
-    }
-    if (swap) {
-        a = 90.0f - a;
-    }
-    if (signbit(x)) {
-        a = 180.0f - a;
-    }
-    return signbit(y) ? -a : a;
-}
 
 /* True for a square norm that a vector with an angle has: positive and finite (false
  * for zero, NaN and infinite vectors, and for those whose square overflows). */
@@ -55,16 +19,16 @@ LabanAttitudeStatus LabanAttitudeRollPitch(const LabanVector3 accelerometer, Lab
     if (!Usable(accelerometer.x * accelerometer.x + across2)) {
         return LABAN_ATTITUDE_INVALID_ACCELEROMETER;
     }
-    const float roll = Atan2Degrees(accelerometer.y, accelerometer.z);
+    const float roll = LabanAngleAtan2(accelerometer.y, accelerometer.z);
     rollPitch->roll = roll >= 180.0f ? roll - 360.0f : roll; /* atan2 gives [-180, 180]: keep [-180, 180) */
-    rollPitch->pitch = Atan2Degrees(-accelerometer.x, sqrtf(across2));
+    rollPitch->pitch = LabanAngleAtan2(-accelerometer.x, sqrtf(across2));
     return LABAN_ATTITUDE_OK;
 }
 
 /* Heading from the x components of the north (n) and west (w) directions in the body
  * frame, any common positive scale. */
 static float HeadingFromNorthWest(const float northX, const float westX, const float declination) {
-    return LabanWrap360(Atan2Degrees(-westX, northX) + declination);
+    return LabanWrap360(LabanAngleAtan2(-westX, northX) + declination);
 }
 
 LabanAttitudeStatus LabanAttitudeHeading(const LabanVector3 accelerometer, const LabanVector3 magnetometer,

@@ -12,6 +12,7 @@
 #include "LabanFilter.h"
 #include "LabanSeedFilter.h"
 #include "LabanSmoothFilter.h"
+#include "LabanAngle.h"
 #include "LabanAttitude.h"
 #include "LabanAxisMap.h"
 #include "LabanCalibration.h"

@@ -4,6 +4,8 @@
  */
 #include "LabanLevel.h"
 
+#include "LabanAngle.h"
+
 bool LabanLevelUprightTo(float *const q, const float *const v, float *const correction) {
     const float norm = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     const float sum = norm + v[2];
@@ -48,16 +50,8 @@ LabanQuaternion LabanLevelTurnAboutUp(const LabanQuaternion turn, const LabanQua
 }
 
 void LabanLevelTurnTo(float *const turn, const float angle) {
-    /* cos and sin of the half angle h by their series to h⁸ and h⁹ (|h| <= π/2 for
-     * |angle| <= π: errors below 1e-6 near 0 and 4e-6 at π/2), then one Newton step
-     * to unit length: no libm call. */
-    const float h = 0.5f * angle;
-    const float h2 = h * h;
-    const float c = 1.0f - h2 * (0.5f - h2 * (1.0f / 24.0f - h2 * (1.0f / 720.0f - h2 * (1.0f / 40320.0f))));
-    const float s = h * (1.0f - h2 * (1.0f / 6.0f - h2 * (1.0f / 120.0f - h2 * (1.0f / 5040.0f - h2 * (1.0f / 362880.0f)))));
-    const float scale = 1.5f - 0.5f * (c * c + s * s);
-    turn[0] = c * scale;
-    turn[1] = s * scale;
+    /* The half angle's cosine and sine (LabanAngle: no libm). */
+    LabanAngleSinCos(angle * (0.5f * LABAN_DEGREES_PER_RADIAN), &turn[1], &turn[0]);
 }
 
 LabanQuaternion LabanLevelTurn(const float angle) {
@@ -75,27 +69,7 @@ void LabanLevelCompose(float *const out, const float *const a, const float *cons
     out[1] = z * scale;
 }
 
-float LabanLevelAtan2(const float y, const float x) {
-    /* The odd minimax polynomial of atan on [-1, 1] (error below 1e-5 rad) at t = the
-     * smaller of |y|, |x| over the larger; the octant then by symmetry. */
-    const float ay = LabanAbsolute(y);
-    const float ax = LabanAbsolute(x);
-    if (!(ax > 0.0f) && !(ay > 0.0f)) {
-        return 0.0f;
-    }
-    const bool swap = ay > ax;
-    const float t = swap ? ax / ay : ay / ax;
-    const float t2 = t * t;
-    float a = t * (0.99997726f + t2 * (-0.33262347f + t2 * (0.19354346f + t2 * (-0.11643287f +
-                   t2 * (0.05265332f - t2 * 0.01172120f)))));
-    if (swap) {
-        a = 0.5f * LABAN_PI - a;
-    }
-    if (x < 0.0f) {
-        a = LABAN_PI - a;
-    }
-    return y < 0.0f ? -a : a;
-}
+float LabanLevelAtan2(const float y, const float x) { return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE; }
 
 float LabanLevelHeadingError(const float x, const float y, const float limit) {
     /* tan(limit) (to 3e-4 below 14°): beyond it the error is the limit, no atan2 needed. */

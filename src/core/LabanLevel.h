@@ -32,9 +32,8 @@ LabanQuaternion LabanLevelUpright(LabanVector3 v, LabanVector3 *correction);
 LabanQuaternion LabanLevelTurnAboutUp(LabanQuaternion turn, LabanQuaternion q);
 
 /**
- * The turn by `angle` (rad, counter-clockwise seen from above, |angle| <= π) about
- * Up, as (w, z) in turn[0..1]: the half angle's cosine and sine by their series, to
- * 4e-6 (no libm call).
+ * The turn by `angle` (rad, counter-clockwise seen from above) about Up, as (w, z) in
+ * turn[0..1]: the half angle's cosine and sine (LabanAngleSinCos, no libm call).
  */
 void LabanLevelTurnTo(float *turn, float angle);
 
@@ -47,10 +46,7 @@ LabanQuaternion LabanLevelTurn(float angle);
  */
 void LabanLevelCompose(float *out, const float *a, const float *b);
 
-/**
- * atan2(y, x), rad, to 1e-5 rad in every quadrant (0 for 0, 0): the odd minimax
- * polynomial of atan on [-1, 1], one division, no libm call.
- */
+/** atan2(y, x) in rad, every quadrant (LabanAngleAtan2 in degrees, scaled; no libm call). */
 float LabanLevelAtan2(float y, float x);
 
 /**

@@ -4,6 +4,8 @@
  */
 #include "LabanQuaternion.h"
 
+#include "LabanAngle.h"
+
 /* Out of line, not inline: the estimators call these from many places, and on the
  * ATmega328P every float operation is a call with its register moves (the host's
  * build inlines them across files, IPO). */
@@ -58,12 +60,12 @@ LabanEuler LabanQuaternionToEuler(const LabanQuaternion q) {
 }
 
 LabanQuaternion LabanQuaternionFromEuler(const LabanEuler euler) {
-    const float halfRoll = 0.5f * LabanRadiansFromDegrees(euler.roll);
-    const float halfPitch = 0.5f * LabanRadiansFromDegrees(euler.pitch);
-    const float halfYaw = -0.5f * LabanRadiansFromDegrees(euler.heading);
-    const float cr = cosf(halfRoll), sr = sinf(halfRoll);
-    const float cp = cosf(halfPitch), sp = sinf(halfPitch);
-    const float cy = cosf(halfYaw), sy = sinf(halfYaw);
+    /* Half angles' sines and cosines by LabanAngle (degrees, no libm: the same bits on
+     * the host and the ATmega328P). */
+    float cr, sr, cp, sp, cy, sy;
+    LabanAngleSinCos(0.5f * euler.roll, &sr, &cr);
+    LabanAngleSinCos(0.5f * euler.pitch, &sp, &cp);
+    LabanAngleSinCos(-0.5f * euler.heading, &sy, &cy);
     LabanQuaternion q;
     q.w = cr * cp * cy + sr * sp * sy;
     q.x = sr * cp * cy - cr * sp * sy;

@@ -6,6 +6,7 @@
 
 #include <string.h>
 
+#include "LabanAngle.h"
 #include "LabanAttitude.h"
 #include "LabanConfig.h"
 
@@ -36,51 +37,6 @@ void LabanSeedFilterInitialise(LabanSeedFilter *const filter, const LabanSeedFil
     filter->tiltShared = true;
 }
 
-/* An angle in degrees moved by whole turns into [low, low + 360°), low -180° or 0°: as
- * LabanWrap180 and LabanWrap360, but an angle already there (the usual case) is
- * returned as it is, without the rounding of adding and taking away 180°. */
-static float IntoTurn(const float degrees, const float low) {
-    if (degrees >= low && degrees < low + 360.0f) {
-        return degrees;
-    }
-    return LabanWrap360(degrees - low) + low;
-}
-
-/*
- * sin and cos of an angle in degrees, without libm: the angle is brought within 45° of
- * a multiple of 90° (exactly: the subtraction of 90° or 180° from a number in the range
- * where that is exact); sin of the rest comes from Cephes' sinf polynomial for
- * [-π/4, π/4] with the factor π/180 folded into its coefficients, cos as sqrt(1 - sin²).
- * Within 1.7 ulp (sin) and 2.3 ulp (cos), where sinf and cosf of the angle in radians
- * are within 1.6 and 1.3 once the angle's conversion is rounded.
- */
-static void SinCos(const float degrees, float *const sine, float *const cosine) {
-    const float magnitude = fabsf(degrees); /* a float: avr-libc's fabsf is fabs, a double */
-    const float angle = magnitude <= 180.0f ? degrees : IntoTurn(degrees, -180.0f);
-    const float a = fabsf(angle); /* sin is odd, cos even: the angle's sign goes to sin at the end */
-    float r = a; /* within ±45° of a = 90°·quadrant */
-    int quadrant = 0;
-    if (a > 45.0f) {
-        quadrant = a > 135.0f ? 2 : 1;
-        r = a - (quadrant == 2 ? 180.0f : 90.0f);
-    }
-    const float r2 = r * r;
-    const float s = r * (1.74532924e-2f + r2 * (-8.86095506e-7f + r2 * (1.34941173e-11f + r2 * -9.62757037e-17f)));
-    const float c = sqrtf(1.0f - s * s); /* |r| <= 45°: 1 - s² >= 1/2, no cancellation */
-    /* sin(r + 90°) = cos r, cos(r + 90°) = -sin r; sin(r + 180°) = -sin r, cos(r + 180°) = -cos r. */
-    float sinA = s;
-    float cosA = c;
-    if (quadrant == 1) {
-        sinA = c;
-        cosA = -s;
-    } else if (quadrant == 2) {
-        sinA = -s;
-        cosA = -c;
-    }
-    *sine = signbit(angle) ? -sinA : sinA;
-    *cosine = cosA;
-}
-
 /* Body rate (rad/s) -> roll', pitch', heading' (°/s) at the given roll and pitch
  * (degrees), into rates[3]. */
 static void EulerRates(float *const rates, const LabanVector3 *const rate, const float roll, const float pitch) {
@@ -88,8 +44,8 @@ static void EulerRates(float *const rates, const LabanVector3 *const rate, const
     float cosPhi;
     float sinTheta;
     float cosTheta;
-    SinCos(roll, &sinPhi, &cosPhi);
-    SinCos(pitch, &sinTheta, &cosTheta);
+    LabanAngleSinCos(roll, &sinPhi, &cosPhi);
+    LabanAngleSinCos(pitch, &sinTheta, &cosTheta);
     const float cosMagnitude = fabsf(cosTheta);
     if (cosMagnitude < MINIMUM_COS_PITCH) {
         cosTheta = signbit(cosTheta) ? -MINIMUM_COS_PITCH : MINIMUM_COS_PITCH;
@@ -106,7 +62,7 @@ static bool Finite(const LabanVector3 *const v) { return isfinite(v->x) && isfin
 
 /* A measurement moved by whole turns to within ±180° of the estimate. */
 static float Near(const float measurement, const float estimate) {
-    return estimate + IntoTurn(measurement - estimate, -180.0f);
+    return estimate + LabanAngleIntoTurn(measurement - estimate, -180.0f);
 }
 
 /* Starts one angle's filter at a measurement, rate as given, with the measurement's
@@ -187,7 +143,7 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
         } else {
             (void)LabanKalman2Update(&filter->pitch, pitch);
         }
-        filter->roll.x[0] = IntoTurn(filter->roll.x[0], -180.0f);
+        filter->roll.x[0] = LabanAngleIntoTurn(filter->roll.x[0], -180.0f);
     }
     /* The magnetometer: the heading measured, its filter updated (or started). */
     LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
@@ -197,7 +153,7 @@ void LabanSeedFilterUpdate(LabanSeedFilter *const filter, const LabanVector3 *co
                                 LABAN_ATTITUDE_OK;
     if (filter->headingStarted) {
         (void)LabanKalman2Update(&filter->heading, hasHeading ? Near(measured, heading) : missing);
-        filter->heading.x[0] = IntoTurn(filter->heading.x[0], 0.0f);
+        filter->heading.x[0] = LabanAngleIntoTurn(filter->heading.x[0], 0.0f);
     } else if (hasHeading) {
         Start(&filter->heading, measured, filter->rates[2]);
         filter->headingStarted = true;

@@ -19,8 +19,9 @@ import avr_bench  # noqa: E402  (sim/ is not a package)
 
 BUDGET = avr_bench.BUDGET
 #: Bytes the estimator's code may take until it meets BUDGET["flash_estimator"]: what it
-#: measured when this estimator landed (16,942 B: its fast path written out, which cycles needed), rounded up.
-FLASH_CEILING = 17_000
+#: measured when this estimator landed (17,408 B: its fast path written out, which cycles needed, and
+#: LabanAngle, the one atan2 and sin/cos of the whole core), rounded up.
+FLASH_CEILING = 17_500
 
 
 @pytest.fixture(scope="module", params=avr_bench.BENCH_RATES_HZ, ids=lambda rate: f"{rate:g}Hz")
