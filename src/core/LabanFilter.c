@@ -5,9 +5,10 @@
  * Each sample (the fast path): the strapdown step, the block's sums, and a field's
  * body-frame sum. At the block's end the corrections run in two halves on two samples,
  * so that no sample carries both: the inclination and the rest detection when the
- * block closes, the heading and the bias on the next sample. The arithmetic goes
- * through LabanVector's loops (flash counts on the ATmega328P); the stages are marked
- * for the simavr bench (LabanConfig.h). docs/estimators.md gives the cycles per stage.
+ * block closes, the heading and the bias on the next sample. The slow path's arithmetic
+ * goes through LabanVector's loops (flash counts on the ATmega328P); the fast path is
+ * written out (cycles count there). The stages are marked for the simavr bench
+ * (LabanConfig.h); docs/estimators.md gives the cycles per stage.
  */
 #include "LabanFilter.h"
 

@@ -7,35 +7,39 @@
  * gyroscope rad/s, accelerometer m/s², magnetometer µT; the quaternion rotates
  * body -> North-West-Up; settings in degrees, °/s, % and s (each field says which).
  *
- * Two rates. Every sample (the fast path, about 60 float operations): the
+ * Two rates. Every sample (the fast path, about 80 float operations): the
  * gyroscope, less the bias estimate, is integrated into a strapdown orientation
  * (body -> an inertial frame I that drifts only with the bias error); the
- * accelerometer and gyroscope are summed into a block, and a magnetometer reading is
- * turned into I and summed. Every correctionInterval (the slow path):
- *  1. inclination: the block's mean accelerometer, turned into I, is low-pass
- *     filtered there by two first-order stages (a critically damped second-order
- *     filter, time constant accelTimeConstant). In I gravity is constant and a linear
- *     acceleration is the derivative of a bounded velocity, so it averages out. The
- *     inclination is the smallest rotation that turns the filtered vector upright: a
- *     rotation about a horizontal axis;
- *  2. heading: the field, averaged in I and turned level, corrects the heading only
- *     (a turn about the vertical, never roll or pitch), with time constant
+ * accelerometer and gyroscope are summed into a block with the body's turn since the
+ * block began, and a magnetometer reading is summed. Every correctionInterval, in two
+ * halves on two samples (the slow path):
+ *  1. inclination: the block's mean accelerometer, each sample turned back by its own
+ *     rotation to the block's end and turned into I, is low-pass filtered there by two
+ *     first-order stages (a critically damped second-order filter, time constant
+ *     accelTimeConstant). In I gravity is constant and a linear acceleration is the
+ *     derivative of a bounded velocity, so it averages out. The inclination is the
+ *     smallest rotation that turns the filtered vector upright: a rotation about a
+ *     horizontal axis;
+ *  2. rest: LabanStillness judges the block;
+ *  3. heading: the block's field, turned into I and levelled, corrects the heading
+ *     only (a turn about the vertical, never roll or pitch), with time constant
  *     magTimeConstant (restMagTimeConstant at rest), a heading error counted at most
- *     headingErrorLimit. A field whose magnitude or dip departs from the reference
- *     is a disturbance and is ignored; a field that stays steady while the body
- *     turns by fieldProofTurn (a field fixed to the body would change as it turns)
- *     for firstFieldTime (before a reference is proven) or newFieldTime becomes the
- *     reference, and the heading starts again from it;
- *  3. rest: LabanStillness judges the block; at rest the bias follows the gyroscope;
- *  4. bias in motion: what the corrections had to turn, seen in the body, is the
- *     bias error; a scalar Kalman gain against its noise (biasMeasurementNoise,
- *     larger while the body accelerates) learns it, each block's word limited to
- *     biasInnovationLimit.
+ *     headingErrorLimit. A field whose levelled horizontal and vertical parts depart
+ *     from the reference by more than magTolerance is a disturbance and is ignored; a
+ *     field that stays steady while the body turns by fieldProofTurn (a field fixed to
+ *     the body would change as it turns) for firstFieldTime (before a reference is
+ *     proven) or newFieldTime becomes the reference, and the heading starts again from
+ *     it;
+ *  4. bias: at rest it follows the gyroscope; in motion what the corrections had to
+ *     turn, seen in the body, is the bias error: a scalar Kalman gain against its noise
+ *     (biasMeasurementNoise, larger while the body accelerates) learns it, each block's
+ *     word limited to biasInnovationLimit.
  * The orientation is Rz(declination) ⊗ Rz(heading correction) ⊗ inclination ⊗
  * strapdown, composed when it is asked for (LabanFilterGetQuaternion).
  *
- * Start-up: the first reading's roll and pitch and the first field's heading, then
- * averages with gains that fall as 1/n until they reach the time constants.
+ * Start-up: the first reading's roll, pitch and (with a field) heading, then averages
+ * with gains that fall as 1/n (a block of n samples weighs n) until they reach the time
+ * constants.
  * Missing magnetometer samples (the HMC5883L runs at 75 Hz) are passed as NaN;
  * non-finite gyroscope or accelerometer readings, or a bad dt, are skipped.
  * The state is plain data (copy it to save and restore); read it through the
