@@ -16,10 +16,11 @@ STAMPS := build/stamps
 
 APT_PACKAGES := build-essential cmake ninja-build python3 python3-venv python3-dev \
 	gcc-avr avr-libc binutils-avr gcc-arm-none-eabi libnewlib-arm-none-eabi \
-	simavr libsimavr-dev libelf-dev pkg-config
+	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder
 # Commands that show the apt packages are present (one per package group); libsimavr-dev
-# (no command) is checked through pkg-config below.
-APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size simavr pkg-config
+# (no command) is checked through pkg-config below, arduino-core-avr through its folder.
+APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size simavr pkg-config \
+	arduino-builder
 
 CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)
 PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
@@ -43,6 +44,7 @@ $(STAMPS)/apt: Makefile
 	@missing=""; for c in $(APT_COMMANDS); do command -v $$c >/dev/null || missing="$$missing $$c"; done; \
 	$(PYTHON) -c 'import venv, ensurepip' 2>/dev/null || missing="$$missing python3-venv"; \
 	pkg-config --exists simavr 2>/dev/null || missing="$$missing libsimavr-dev"; \
+	test -d /usr/share/arduino/hardware/arduino/avr/cores || missing="$$missing arduino-core-avr"; \
 	if [ -n "$$missing" ]; then \
 	  echo "Installing system packages (missing:$$missing)"; \
 	  sudo=""; [ "$$(id -u)" -eq 0 ] || sudo="sudo"; \

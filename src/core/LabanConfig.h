@@ -20,8 +20,31 @@
 #ifndef LABAN_CONFIG_H
 #define LABAN_CONFIG_H
 
+#include <stdint.h>
+
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#endif
+
 #ifdef __cplusplus
 extern "C" {
+#endif
+
+/*
+ * Constant text in flash. On the AVR, constants the compiler places in .rodata are
+ * copied into the 2 KB of SRAM at start-up; text marked LABAN_FLASH stays in flash
+ * and is read a byte at a time with LABAN_FLASH_BYTE; LABAN_TEXT("...") is a literal
+ * placed there. Elsewhere all three are plain C.
+ */
+#if defined(__AVR__)
+#define LABAN_FLASH PROGMEM
+#define LABAN_FLASH_BYTE(pointer) pgm_read_byte(pointer)
+/** A string literal kept in flash, where it is written (avr-libc's PSTR). */
+#define LABAN_TEXT(literal) PSTR(literal)
+#else
+#define LABAN_FLASH
+#define LABAN_FLASH_BYTE(pointer) (*(const uint8_t *)(const void *)(pointer))
+#define LABAN_TEXT(literal) (literal)
 #endif
 
 #ifndef LABAN_STAGE

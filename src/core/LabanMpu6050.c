@@ -65,15 +65,20 @@ LabanMpu6050DlpfInfo LabanMpu6050GetDlpfInfo(const LabanMpu6050Dlpf dlpf) {
     return table[index];
 }
 
+float LabanMpu6050InternalRate(const LabanMpu6050Dlpf dlpf) {
+    /* The register map's CONFIG table: 8 kHz with the DLPF off (0, or the reserved 7). */
+    return (dlpf == LABAN_MPU6050_DLPF_260_256HZ || (unsigned)dlpf >= LABAN_MPU6050_DLPF_COUNT) ? 8000.0f : 1000.0f;
+}
+
 float LabanMpu6050SampleRate(const LabanMpu6050Dlpf dlpf, const uint8_t sampleRateDivider) {
-    return LabanMpu6050GetDlpfInfo(dlpf).gyroOutputRate / (1.0f + (float)sampleRateDivider);
+    return LabanMpu6050InternalRate(dlpf) / (1.0f + (float)sampleRateDivider);
 }
 
 uint8_t LabanMpu6050SampleRateDivider(const LabanMpu6050Dlpf dlpf, const float rate) {
     if (!(rate > 0.0f)) {
         return 255;
     }
-    const float divider = LabanMpu6050GetDlpfInfo(dlpf).gyroOutputRate / rate - 1.0f;
+    const float divider = LabanMpu6050InternalRate(dlpf) / rate - 1.0f;
     if (!(divider > 0.0f)) {
         return 0;
     }

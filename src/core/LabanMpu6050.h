@@ -41,13 +41,17 @@ typedef enum {
     LABAN_MPU6050_REGISTER_CONFIG = 0x1A,       /**< EXT_SYNC_SET, DLPF_CFG */
     LABAN_MPU6050_REGISTER_GYRO_CONFIG = 0x1B,  /**< self-test, FS_SEL */
     LABAN_MPU6050_REGISTER_ACCEL_CONFIG = 0x1C, /**< self-test, AFS_SEL */
+    LABAN_MPU6050_REGISTER_FIFO_EN = 0x23,      /**< which data go into the FIFO */
     LABAN_MPU6050_REGISTER_INT_PIN_CFG = 0x37,  /**< bit 1: I2C_BYPASS_EN */
-    LABAN_MPU6050_REGISTER_INT_STATUS = 0x3A,   /**< bit 0: DATA_RDY_INT */
+    LABAN_MPU6050_REGISTER_INT_ENABLE = 0x38,   /**< bit 4: FIFO_OFLOW_EN, bit 0: DATA_RDY_EN */
+    LABAN_MPU6050_REGISTER_INT_STATUS = 0x3A,   /**< bit 4: FIFO_OFLOW_INT, bit 0: DATA_RDY_INT (cleared on read) */
     LABAN_MPU6050_REGISTER_ACCEL_XOUT_H = 0x3B, /**< start of the 14-byte burst */
     LABAN_MPU6050_REGISTER_TEMP_OUT_H = 0x41,
     LABAN_MPU6050_REGISTER_GYRO_XOUT_H = 0x43,
-    LABAN_MPU6050_REGISTER_USER_CTRL = 0x6A,    /**< bit 5: I2C_MST_EN */
+    LABAN_MPU6050_REGISTER_USER_CTRL = 0x6A,    /**< bit 6: FIFO_EN, bit 5: I2C_MST_EN, bit 2: FIFO_RESET */
     LABAN_MPU6050_REGISTER_PWR_MGMT_1 = 0x6B,   /**< reset, sleep, clock source */
+    LABAN_MPU6050_REGISTER_FIFO_COUNT_H = 0x72, /**< bytes in the FIFO, big-endian with 0x73 */
+    LABAN_MPU6050_REGISTER_FIFO_R_W = 0x74,     /**< a read pops the FIFO (a burst keeps popping) */
     LABAN_MPU6050_REGISTER_WHO_AM_I = 0x75,
 } LabanMpu6050Register;
 
@@ -61,6 +65,15 @@ typedef enum {
 
 /** INT_PIN_CFG bit that connects the auxiliary I2C bus (GY-87's HMC5883L) to the main bus. */
 #define LABAN_MPU6050_INT_PIN_CFG_I2C_BYPASS_EN 0x02
+
+/** FIFO_EN bits: temperature, gyroscope X, Y, Z, accelerometer. */
+#define LABAN_MPU6050_FIFO_EN_SAMPLE 0xF8
+/** USER_CTRL bits. */
+#define LABAN_MPU6050_USER_CTRL_FIFO_EN 0x40
+#define LABAN_MPU6050_USER_CTRL_I2C_MST_EN 0x20
+#define LABAN_MPU6050_USER_CTRL_FIFO_RESET 0x04
+/** INT_ENABLE / INT_STATUS bit of a FIFO overflow. */
+#define LABAN_MPU6050_INT_FIFO_OVERFLOW 0x10
 
 /** Clock source, PWR_MGMT_1 bits 2:0. The datasheet recommends a gyro PLL over the 8 MHz oscillator. */
 typedef enum {
@@ -168,6 +181,9 @@ uint8_t LabanMpu6050AccelConfigByte(LabanMpu6050AccelRange range);
 
 /** Bandwidths, delays and gyro output rate of a DLPF setting. */
 LabanMpu6050DlpfInfo LabanMpu6050GetDlpfInfo(LabanMpu6050Dlpf dlpf);
+
+/** Gyroscope output rate before SMPLRT_DIV, Hz: 8000 with the DLPF off, 1000 with it on. */
+float LabanMpu6050InternalRate(LabanMpu6050Dlpf dlpf);
 
 /** Sample rate in Hz that a DLPF setting and SMPLRT_DIV value give. */
 float LabanMpu6050SampleRate(LabanMpu6050Dlpf dlpf, uint8_t sampleRateDivider);

@@ -1,7 +1,7 @@
 # C unit tests of the core: one executable per module, each a ctest test.
 set(LABAN_C_TESTS test_mpu6050 test_hmc5883l test_qmc5883l test_attitude test_kalman2 test_quaternion
                    test_earth test_stillness test_filter
-                   test_seed_filter test_smooth)
+                   test_seed_filter test_smooth test_sensors test_command)
 
 foreach(test_name IN LISTS LABAN_C_TESTS)
   add_executable(${test_name} ${test_name}.c)
