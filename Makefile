@@ -3,8 +3,9 @@
 # Re-running skips every step whose inputs did not change.
 #
 #   make demo    the main job on the built-in simulated board
-#   make test    every test: C unit tests (ctest, sanitizers), cross-target builds,
-#                lint and types, Python tests
+#   make test    every test: C unit tests (ctest, sanitizers; and on an emulated
+#                Cortex-M3 and Cortex-M4F), cross-target builds, lint and types,
+#                Python tests
 #   make bench   benchmarks, written to docs/benchmarks.md
 #   make sim     the simavr runner and the AVR bench programs (docs/avr.md)
 
@@ -16,22 +17,22 @@ STAMPS := build/stamps
 
 APT_PACKAGES := build-essential cmake ninja-build python3 python3-venv python3-dev \
 	gcc-avr avr-libc binutils-avr gcc-arm-none-eabi libnewlib-arm-none-eabi \
-	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder
+	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm
 # Commands that show the apt packages are present (one per package group); libsimavr-dev
 # (no command) is checked through pkg-config below, arduino-core-avr through its folder.
 APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size simavr pkg-config \
-	arduino-builder
+	arduino-builder qemu-system-arm
 
 CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)
 PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
 	CMakeLists.txt pyproject.toml
 
-.PHONY: demo test bench setup sim test-c test-targets test-lint test-python clean
+.PHONY: demo test bench setup sim test-c test-arm test-targets test-lint test-python clean
 
 demo: $(STAMPS)/package
 	$(BIN)/laban demo
 
-test: test-c test-targets test-lint test-python
+test: test-c test-arm test-targets test-lint test-python
 
 bench: $(STAMPS)/package $(STAMPS)/bench-deps sim
 	$(BIN)/python benchmarks/run.py --output docs/benchmarks.md
@@ -127,11 +128,68 @@ $(AVR_BUILD)/bench-probe.elf: $(AVR_BUILD)/LabanBench.o $(AVR_BUILD)/probes/Laba
 $(AVR_BUILD)/silent.elf: $(AVR_BUILD)/probes/LabanSilent.o
 	$(AVR_LINK) -o $@ $^
 
+# --- the C unit tests on an emulated Cortex-M (tests/arm, README's Tests) ----------
+# Every tests/c/test_*.c, unchanged, with the core, for two CPUs of QEMU's Arm MPS2
+# boards: the Cortex-M3 of mps2-an385 (float in software) and the Cortex-M4F of
+# mps2-an386 (single-precision FPU, hard-float ABI). newlib with semihosting (rdimon)
+# carries the output and the exit status to the host; tests/arm/ has the start-up
+# code, the linker script of the boards' memory and the runner.
+ARM_BUILD := build/arm
+ARM_CPUS := cortex-m3 cortex-m4f
+ARM_CC_cortex-m3 := arm-none-eabi-gcc -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+ARM_MACHINE_cortex-m3 := mps2-an385
+ARM_CC_cortex-m4f := arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+ARM_MACHINE_cortex-m4f := mps2-an386
+ARM_TESTS := $(basename $(notdir $(wildcard tests/c/test_*.c)))
+# The core as on the other targets (tools/check_targets.sh), with the host build's
+# -fno-math-errno (CMakeLists.txt); the tests and the start-up as ctest builds the tests.
+ARM_CORE_FLAGS := $(CORE_FLAGS) -fno-math-errno
+ARM_TEST_FLAGS := -std=c99 -Wall -Wextra -Werror -Os -ffunction-sections -fdata-sections
+ARM_LINK_FLAGS := -nostartfiles -specs=rdimon.specs -T tests/arm/mps2.ld -Wl,--gc-sections -Wl,--fatal-warnings
+ARM_HEADERS := $(wildcard src/core/*.h tests/c/*.h)
+# Seconds a test program may run under QEMU before it counts as hung (the slowest takes
+# under a minute).
+ARM_TIMEOUT ?= 180
+
+# $(call ARM_RULES,cpu): the objects and test programs of one CPU.
+define ARM_RULES
+$(ARM_BUILD)/$(1)/core/%.o: src/core/%.c $(ARM_HEADERS) tools/check_targets.sh $(STAMPS)/apt
+	@test -n "$(CORE_FLAGS)" || { echo "error: no flags=(...) in tools/check_targets.sh: the ARM flags come from there" >&2; exit 1; }
+	@mkdir -p $$(@D)
+	$(ARM_CC_$(1)) $(ARM_CORE_FLAGS) -Isrc/core -c $$< -o $$@
+
+$(ARM_BUILD)/$(1)/%.o: tests/c/%.c $(ARM_HEADERS) $(STAMPS)/apt
+	@mkdir -p $$(@D)
+	$(ARM_CC_$(1)) $(ARM_TEST_FLAGS) -Isrc/core -Itests/c -c $$< -o $$@
+
+$(ARM_BUILD)/$(1)/LabanArmStartup.o: tests/arm/LabanArmStartup.c $(STAMPS)/apt
+	@mkdir -p $$(@D)
+	$(ARM_CC_$(1)) $(ARM_TEST_FLAGS) -Wdouble-promotion -Wshadow -Wstrict-prototypes -c $$< -o $$@
+
+$(ARM_BUILD)/$(1)/liblaban_core.a: $(patsubst src/core/%.c,$(ARM_BUILD)/$(1)/core/%.o,$(wildcard src/core/*.c))
+	rm -f $$@ && arm-none-eabi-ar rcs $$@ $$^
+
+$(ARM_BUILD)/$(1)/%.elf: $(ARM_BUILD)/$(1)/%.o $(ARM_BUILD)/$(1)/LabanArmStartup.o $(ARM_BUILD)/$(1)/liblaban_core.a \
+		tests/arm/mps2.ld
+	$(ARM_CC_$(1)) $(ARM_LINK_FLAGS) -o $$@ $$(filter %.o %.a,$$^) -lm
+
+# Objects made by the pattern rules are kept (make would delete them as intermediates).
+.SECONDARY: $(foreach t,$(ARM_TESTS),$(ARM_BUILD)/$(1)/$(t).o) \
+	$(patsubst src/core/%.c,$(ARM_BUILD)/$(1)/core/%.o,$(wildcard src/core/*.c))
+endef
+$(foreach cpu,$(ARM_CPUS),$(eval $(call ARM_RULES,$(cpu))))
+
+ARM_PROGRAMS := $(foreach cpu,$(ARM_CPUS),$(foreach t,$(ARM_TESTS),$(ARM_BUILD)/$(cpu)/$(t).elf))
+
 # --- tests -------------------------------------------------------------------------
 test-c: $(STAMPS)/apt
 	cmake -S . -B build/c -G Ninja -DCMAKE_BUILD_TYPE=Debug -DLABAN_SANITIZE=ON >/dev/null
 	cmake --build build/c
 	ctest --test-dir build/c --output-on-failure
+
+test-arm: $(ARM_PROGRAMS)
+	tests/arm/run.sh --timeout $(ARM_TIMEOUT) $(foreach cpu,$(ARM_CPUS),--machine $(ARM_MACHINE_$(cpu)) \
+	  $(foreach t,$(ARM_TESTS),$(ARM_BUILD)/$(cpu)/$(t).elf))
 
 test-targets: $(STAMPS)/apt
 	tools/check_targets.sh
