@@ -1,6 +1,13 @@
 /*
  * Minimal assertion helpers for Laban's C unit tests: each test program counts
  * failed checks, prints each with file and line, and exits non-zero on any.
+ *
+ * Every test program runs on the host (ctest) and, unchanged, on an emulated Cortex-M3
+ * and Cortex-M4F (tests/arm, `make test-arm`), where stdio reaches the host through
+ * semihosting. So a test uses only <stdio.h> output, <math.h> and plain C99, keeps
+ * large arrays static (the stack is 128 kB there), and ends with
+ * `return LabanTestFinish("test_name");` from main: the ARM runner also requires that
+ * summary line.
  */
 #ifndef LABAN_TEST_H
 #define LABAN_TEST_H
