@@ -24,6 +24,7 @@
 #include "LabanKalman2.h"
 #include "LabanMath.h"
 #include "LabanMpu6050.h"
+#include "LabanNumber.h"
 #include "LabanQmc5883l.h"
 #include "LabanQuaternion.h"
 #include "LabanRegister.h"
