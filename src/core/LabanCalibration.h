@@ -14,6 +14,7 @@
 #define LABAN_CALIBRATION_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "LabanMath.h"
 
@@ -29,6 +30,44 @@ typedef struct {
 
 /** Offset 0 and matrix I: leaves readings unchanged. */
 extern const LabanSensorCalibration LabanSensorCalibrationIdentity;
+
+/** Parts of a LabanCalibrationSet that were calibrated: its flags, as the `$LBCAL` line
+ *  and the EEPROM record carry them (python/laban/calibration/calfile.py, flags()). */
+#define LABAN_CALIBRATION_GYROSCOPE_BIAS 0x01u   /**< gyroscope.offset */
+#define LABAN_CALIBRATION_ACCELEROMETER 0x02u    /**< accelerometer.offset and .matrix */
+#define LABAN_CALIBRATION_MAGNETOMETER 0x04u     /**< magnetometer.offset and .matrix */
+#define LABAN_CALIBRATION_DECLINATION 0x08u      /**< declinationDeg */
+#define LABAN_CALIBRATION_GYROSCOPE_MATRIX 0x10u /**< gyroscope.matrix */
+#define LABAN_CALIBRATION_ALL 0x1Fu
+
+/** The numbers of a set, in the order of the `$LBCAL,2` line (docs/calibration.md):
+ *   0..2 gyroscope bias, 3..11 gyroscope matrix (rows), 12..14 accelerometer offset,
+ *   15..23 accelerometer matrix (rows), 24..26 hard iron, 27..32 soft iron's upper
+ *   triangle (a00 a01 a02 a11 a12 a22), 33 declination, 34 field. */
+#define LABAN_CALIBRATION_NUMBERS 35
+
+/**
+ * Everything the board keeps of a calibration, body frame. Parts not calibrated hold
+ * their neutral values (offset 0, matrix I) and have no flag.
+ */
+typedef struct {
+    LabanSensorCalibration gyroscope;     /**< offset: bias, rad/s; matrix: scale and cross-axis G */
+    LabanSensorCalibration accelerometer; /**< offset, m/s²; matrix: scale and misalignment M */
+    LabanSensorCalibration magnetometer;  /**< offset: hard iron b, µT; matrix: soft iron A, symmetric */
+    float declinationDeg;                 /**< magnetic declination, degrees east of true north, [-180, 180] */
+    float fieldUt;                        /**< total field intensity at the place, µT; 0 when unknown */
+    uint8_t flags;                        /**< LABAN_CALIBRATION_* bits of the parts calibrated */
+} LabanCalibrationSet;
+
+/** Every part neutral (offsets 0, matrices I), declination 0, field 0, flags 0. */
+void LabanCalibrationSetDefaults(LabanCalibrationSet *set);
+
+/** Number `index` (0..34, LABAN_CALIBRATION_NUMBERS' order) of a set, in its unit; 0 beyond. */
+float LabanCalibrationSetGetNumber(const LabanCalibrationSet *set, uint8_t index);
+
+/** Sets number `index` (0..34); a soft-iron element off the diagonal sets both halves
+ *  of the symmetric matrix. Ignored beyond 34. */
+void LabanCalibrationSetSetNumber(LabanCalibrationSet *set, uint8_t index, float value);
 
 /** matrix · (reading - offset). */
 LabanVector3 LabanCalibrationApply(const LabanSensorCalibration *calibration, LabanVector3 reading);
