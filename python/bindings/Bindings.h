@@ -102,5 +102,6 @@ void BindGeometry(nb::module_ &module);
 void BindStillness(nb::module_ &module);
 void BindFilter(nb::module_ &module);
 void BindSeedFilter(nb::module_ &module);
+void BindCalibrationText(nb::module_ &module);
 
 }  // namespace laban_bindings

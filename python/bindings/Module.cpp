@@ -19,4 +19,5 @@ NB_MODULE(_core, module) {
     laban_bindings::BindStillness(module);
     laban_bindings::BindFilter(module);
     laban_bindings::BindSeedFilter(module);
+    laban_bindings::BindCalibrationText(module);
 }

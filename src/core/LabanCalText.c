@@ -151,11 +151,14 @@ static uint8_t HexValue(const char c) {
 }
 
 LabanCalTextStatus LabanCalTextPush(LabanCalText *const parser, const char character) {
+    if (parser->phase >= PHASE_DONE) {
+        return LabanCalTextGetStatus(parser); /* swallowed, not counted */
+    }
     if (parser->taken < 0xFFFFu) {
         parser->taken++;
     }
-    if (parser->phase >= PHASE_DONE || character == '\r') {
-        return LabanCalTextGetStatus(parser);
+    if (character == '\r') {
+        return LABAN_CALTEXT_MORE;
     }
     if (parser->phase == PHASE_START) {
         parser->phase = PHASE_FIELDS;

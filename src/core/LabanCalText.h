@@ -21,7 +21,8 @@
  * same). `\r` is ignored (and counted); `\n` ends the line. Fields are checked as they
  * complete (so a bad one is reported at once, and the sender can stop); the checksum
  * and then the values (ranges, matrices) at the end. After ERROR the parser swallows
- * every further character and stays in ERROR until LabanCalTextBegin.
+ * every further character and stays in ERROR until LabanCalTextBegin (the caller reads
+ * on to the line's '\n' and starts again there); after DONE likewise.
  *
  * Fields are numbered from 0: 0 the "LBCAL" tag, 1 the version, 2 the flags, 3..37
  * the 35 numbers (3..28 in version 1), then the checksum (38; 29 in version 1).
@@ -103,7 +104,9 @@ LabanCalTextStatus LabanCalTextPush(LabanCalText *parser, char character);
 /** MORE, DONE or ERROR, as the last Push returned (MORE after Begin). */
 LabanCalTextStatus LabanCalTextGetStatus(const LabanCalText *parser);
 
-/** Characters taken since Begin, the '$' included (a board acknowledges every 32). */
+/** Characters taken since Begin, the '$' included (a board acknowledges every 32); it
+ *  stops at the '\n' that gave DONE or at the character that gave ERROR, so that after
+ *  an error it says where the fault was found. */
 uint16_t LabanCalTextGetTaken(const LabanCalText *parser);
 
 /** Why the line was refused; LABAN_CALTEXT_ERROR_NONE unless ERROR. */

@@ -124,6 +124,7 @@ static void TestRoundTrip(void) {
         CHECK(memcmp(&back->gyroscope, &set.gyroscope, sizeof set.gyroscope) == 0);
         CHECK(memcmp(&back->accelerometer, &set.accelerometer, sizeof set.accelerometer) == 0);
         CHECK(Feed(&parser, "junk\n") == LABAN_CALTEXT_DONE); /* stays DONE until Begin */
+        CHECK(LabanCalTextGetTaken(&parser) == strlen(line));
     }
 }
 
@@ -190,7 +191,7 @@ static void ExpectError(const char *const line, const LabanCalTextError error, c
     CHECK(LabanCalTextGetError(&parser) == error);
     CHECK(LabanCalTextGetErrorField(&parser) == field);
     CHECK(LabanCalTextGetSet(&parser) == NULL);
-    CHECK(LabanCalTextGetTaken(&parser) == strlen(line)); /* swallowed to the end, counted */
+    CHECK(LabanCalTextGetTaken(&parser) <= strlen(line)); /* up to the fault; the rest swallowed */
     CHECK(Feed(&parser, "$LBCAL,2,0\n") == LABAN_CALTEXT_ERROR && LabanCalTextGetError(&parser) == error);
 }
 
@@ -200,6 +201,12 @@ static void TestErrors(void) {
     ExpectError("$\n", LABAN_CALTEXT_ERROR_START, 0, "a lone $");
     ExpectError("#LBCAL,2\n", LABAN_CALTEXT_ERROR_START, 0, "no $");
     ExpectError("$LBCFG,2,0\n", LABAN_CALTEXT_ERROR_START, 0, "another command");
+    {
+        LabanCalText parser;
+        LabanCalTextBegin(&parser);
+        Feed(&parser, "$LBCFG,2,0\n");
+        CHECK(LabanCalTextGetTaken(&parser) == 7); /* the ',' that ended "LBCFG" */
+    }
     ExpectError("$LBCALIBRATE,2\n", LABAN_CALTEXT_ERROR_START, 0, "a longer tag");
     ExpectError("$LBCA\n", LABAN_CALTEXT_ERROR_START, 0, "cut in the tag");
     Mutated(2, 1, "3", line);

@@ -278,6 +278,10 @@ def test_calibration_file_round_trip_merge_and_upload_line(tmp_path):
     fields = body.split(",")
     assert fields[:3] == ["LBCAL", "2", "31"] and len(fields) == 3 + 35
     np.testing.assert_allclose(np.array(fields[6:15], float).reshape(3, 3), calibration.gyro_matrix, rtol=1e-6)
+    # the board's parser (the C core) takes it, every number the float32 of its text
+    read = Calibration.from_upload_line(line)
+    np.testing.assert_array_equal(read.hard_iron, np.array(fields[27:30], np.float32))
+    np.testing.assert_allclose(read.soft_iron, calibration.soft_iron, rtol=1e-6)
     bad = tmp_path / "bad.json"
     bad.write_text('{"format": "laban-calibration", "version": 1, "hard_iron": [1, 2]}')
     with pytest.raises(CalibrationError, match="hard_iron must be 3 finite numbers"):

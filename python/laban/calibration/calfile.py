@@ -20,7 +20,12 @@ character between $ and * as two hex digits):
 
 flags: 1 gyro bias, 2 accel, 4 magnetometer, 8 declination, 16 gyro matrix; absent
 parts hold their neutral values (0 and identity). Version 1 files (no gyro matrix)
-are read as having none.
+are read as having none; version 1 lines (26 numbers: no g00..g22, flags up to 15)
+are read too.
+
+The line has one reader, the firmware's (src/core/LabanCalText.h): `from_upload_line`
+reads it through the C core, so the host accepts and refuses exactly what the board
+does, and gets the very float32 values the board keeps.
 """
 
 from __future__ import annotations
@@ -33,7 +38,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from .. import __version__
+from .. import __version__, _core
 from ..geometry import apply_calibration
 from ..logfile import Log
 from .errors import CalibrationError
@@ -226,6 +231,45 @@ class Calibration:
         ]
         body = f"LBCAL,{VERSION}," + str(self.flags()) + "," + ",".join(f"{v:.7g}" for v in values)
         return f"${body}*{checksum(body):02X}"
+
+    @classmethod
+    def from_upload_line(cls, line: str) -> Calibration:
+        """The calibration a ``$LBCAL`` line holds, read by the firmware's own parser.
+
+        Parts whose flag is not set are None (their numbers are the neutral 0 and
+        identity); a field of 0 is None. Every number is the float32 the board keeps.
+
+        Raises:
+            CalibrationError: the board would refuse the line; the message names the
+                field and the reason (checksum, a number, a range, a matrix, ...).
+        """
+        try:
+            data = _core.parse_calibration_line(line)
+        except ValueError as error:
+            raise CalibrationError(str(error)) from error
+        flags = data["flags"]
+        assert isinstance(flags, int)
+
+        def part(name: str, flag: int) -> FloatArray | None:
+            return np.array(data[name], dtype=float) if flags & flag else None
+
+        def number(name: str) -> float:
+            value = data[name]
+            assert isinstance(value, float)
+            return value
+
+        field_ut = number("field_ut")
+        return cls(
+            gyro_bias=part("gyro_bias", 1),
+            gyro_matrix=part("gyro_matrix", 16),
+            accel_offset=part("accel_offset", 2),
+            accel_matrix=part("accel_matrix", 2),
+            hard_iron=part("hard_iron", 4),
+            soft_iron=part("soft_iron", 4),
+            declination_deg=number("declination_deg") if flags & 8 else None,
+            field_ut=field_ut if field_ut != 0.0 else None,
+            source="$LBCAL line",
+        )
 
     def c_header(self) -> str:
         """A C header with the constants, for users who want them in their own sketch."""

@@ -38,7 +38,7 @@ def _calibrate(
     method: str,
     plot_file: Path | None,
 ) -> None:
-    from ..calibration import Calibration, calibrate_log, report, resolve_place
+    from ..calibration import Calibration, CalibrationError, calibrate_log, report, resolve_place
     from ..logfile import read_log
 
     log = read_log(log_file)
@@ -56,6 +56,10 @@ def _calibrate(
     line = output.with_name(output.name.removesuffix(".json") + ".txt")
     line.write_text(calibration.upload_line() + "\n")
     click.echo(f"wrote {output}, {header} and {line}")
+    try:  # the board's own parser, run here: say now what the board would refuse
+        Calibration.from_upload_line(calibration.upload_line())
+    except CalibrationError as error:
+        click.echo(f"warning: the board will refuse {line}: {error}", err=True)
     if plot_file is not None:
         if result.mag is None or log.mag is None:
             raise click.ClickException("--plot draws the magnetometer fit: calibrate mag (or all) to use it")

@@ -1,0 +1,297 @@
+"""The $LBCAL upload line: Python writes it (Calibration.upload_line), the firmware's C
+parser reads it (src/core/LabanCalText.h, through laban._core), and the two agree on
+every number; damaged, cut, overlong and malformed lines are refused for the right
+reason; feeding the parser in pieces is the same as feeding it the whole line. The
+number conversions under it are checked against numpy's float32."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from laban import _core
+from laban.calibration import Calibration, CalibrationError
+from laban.calibration.calfile import checksum
+
+PARTS = ("gyro_bias", "gyro_matrix", "accel", "mag", "declination", "field")
+
+
+def random_calibration(rng: np.random.Generator, parts: tuple[str, ...] = PARTS) -> Calibration:
+    """A plausible calibration (values in the ranges real ones take), with `parts`."""
+
+    def matrix(scale: float, symmetric: bool = False) -> np.ndarray:
+        m = np.eye(3) + rng.normal(0.0, scale, (3, 3)) * rng.choice([1.0, 1e-4], (3, 3))
+        return (m + m.T) / 2 if symmetric else m
+
+    return Calibration(
+        gyro_bias=rng.uniform(-0.3, 0.3, 3) * rng.choice([1.0, 1e-3, 1e-5], 3) if "gyro_bias" in parts else None,
+        gyro_matrix=matrix(0.02) if "gyro_matrix" in parts else None,
+        accel_offset=rng.uniform(-1.5, 1.5, 3) if "accel" in parts else None,
+        accel_matrix=matrix(0.02, symmetric=True) if "accel" in parts else None,
+        hard_iron=rng.uniform(-300.0, 300.0, 3) if "mag" in parts else None,
+        soft_iron=matrix(0.1, symmetric=True) if "mag" in parts else None,
+        declination_deg=float(rng.uniform(-180.0, 180.0)) if "declination" in parts else None,
+        field_ut=float(rng.uniform(22.0, 67.0)) if "field" in parts else None,
+    )
+
+
+def line_numbers(line: str) -> list[str]:
+    """The 35 number fields of a version 2 line, as text."""
+    body = line[1:].partition("*")[0]
+    return body.split(",")[3:]
+
+
+def parsed_numbers(data: dict[str, object]) -> np.ndarray:
+    """The parser's dict as the line's 35 numbers, in the line's order."""
+    soft = np.asarray(data["soft_iron"], dtype=np.float64)
+    return np.concatenate(
+        [
+            np.ravel(data["gyro_bias"]),
+            np.ravel(data["gyro_matrix"]),
+            np.ravel(data["accel_offset"]),
+            np.ravel(data["accel_matrix"]),
+            np.ravel(data["hard_iron"]),
+            [soft[i, j] for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))],
+            [data["declination_deg"], data["field_ut"]],
+        ]
+    ).astype(np.float64)
+
+
+def test_every_line_python_writes_reads_back_as_float32_of_its_text() -> None:
+    rng = np.random.default_rng(20261214)
+    for trial in range(300):
+        parts = PARTS if trial % 3 == 0 else tuple(p for p in PARTS if rng.uniform() < 0.5)
+        calibration = random_calibration(rng, parts)
+        line = calibration.upload_line()
+        data = _core.parse_calibration_line(line)
+        assert data["version"] == 2 and data["flags"] == calibration.flags()
+        expected = np.array([np.float32(float(text)) for text in line_numbers(line)], dtype=np.float64)
+        np.testing.assert_array_equal(parsed_numbers(data), expected)
+        soft = np.asarray(data["soft_iron"])
+        np.testing.assert_array_equal(soft, soft.T)
+        # and the Calibration it gives back: the same parts, the same values to 7 digits
+        back = Calibration.from_upload_line(line + "\r\n")
+        assert back.flags() == calibration.flags()
+        for name in ("gyro_bias", "gyro_matrix", "accel_offset", "accel_matrix", "hard_iron", "soft_iron"):
+            original, read = getattr(calibration, name), getattr(back, name)
+            assert (original is None) == (read is None), name
+            if original is not None:
+                np.testing.assert_allclose(read, original, rtol=6e-7, atol=1e-30, err_msg=name)
+        if calibration.declination_deg is None:
+            assert back.declination_deg is None
+        else:
+            assert back.declination_deg == pytest.approx(calibration.declination_deg, rel=6e-7)
+        assert (back.field_ut is None) == (calibration.field_ut is None)
+
+
+def test_a_real_calibration_line_is_accepted(tmp_path: Path) -> None:
+    calibration = Calibration.read(_write_example(tmp_path))
+    back = Calibration.from_upload_line(calibration.upload_line())
+    np.testing.assert_allclose(back.soft_iron, calibration.soft_iron, rtol=1e-6)
+    assert back.flags() == 31
+
+
+def _write_example(tmp_path: Path) -> Path:
+    """docs/calibration.md's example file."""
+    path = tmp_path / "cal.json"
+    path.write_text(
+        '{"format": "laban-calibration", "version": 2,'
+        ' "gyro_bias": [0.0877, -0.0316, -0.0294],'
+        ' "gyro_matrix": [[1.0268, 0.0188, -0.0203], [-0.0073, 1.0119, 0.0021], [0.0065, 0.0136, 1.0036]],'
+        ' "accel_offset": [0.578, -0.222, -0.272],'
+        ' "accel_matrix": [[1.0237, -0.0106, 0.0043], [-0.0106, 1.0253, -0.0039], [0.0043, -0.0039, 1.0264]],'
+        ' "hard_iron": [-13.64, 8.90, 6.89],'
+        ' "soft_iron": [[0.9827, -0.0156, 0.0054], [-0.0156, 0.9599, -0.0032], [0.0054, -0.0032, 0.8898]],'
+        ' "declination_deg": -1.738, "field_ut": 45.70}'
+    )
+    return path
+
+
+def version1_line(calibration: Calibration) -> str:
+    """The version 1 line of the first calibration files (no gyro matrix), as they wrote it."""
+    zero, eye = np.zeros(3), np.eye(3)
+    soft = calibration.soft_iron if calibration.soft_iron is not None else eye
+    values = [
+        *(calibration.gyro_bias if calibration.gyro_bias is not None else zero),
+        *(calibration.accel_offset if calibration.accel_offset is not None else zero),
+        *(calibration.accel_matrix if calibration.accel_matrix is not None else eye).ravel(),
+        *(calibration.hard_iron if calibration.hard_iron is not None else zero),
+        *[soft[i, j] for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))],
+        calibration.declination_deg or 0.0,
+        calibration.field_ut or 0.0,
+    ]
+    body = f"LBCAL,1,{calibration.flags() & 15}," + ",".join(f"{v:.7g}" for v in values)
+    return f"${body}*{checksum(body):02X}"
+
+
+def test_version_1_lines_are_read_without_a_gyro_matrix() -> None:
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        calibration = random_calibration(rng)
+        line = version1_line(calibration)
+        data = _core.parse_calibration_line(line)
+        assert data["version"] == 1 and data["flags"] == calibration.flags() & 15
+        np.testing.assert_array_equal(data["gyro_matrix"], np.eye(3))
+        numbers = np.array([np.float32(float(t)) for t in line[1:].partition("*")[0].split(",")[3:]])
+        np.testing.assert_array_equal(np.ravel(data["accel_matrix"]), numbers[6:15])
+        np.testing.assert_array_equal(data["hard_iron"], numbers[15:18])
+        assert Calibration.from_upload_line(line).gyro_matrix is None
+    with pytest.raises(CalibrationError, match=r"flags \(field 2\).*version 1.*character 12"):
+        Calibration.from_upload_line(_with_checksum("LBCAL,1,16," + ",".join(["0"] * 26)))
+
+
+def _with_checksum(body: str) -> str:
+    return f"${body}*{checksum(body):02X}"
+
+
+def _parse(line: str) -> _core.CalTextParser:
+    parser = _core.CalTextParser()
+    parser.push(line.encode("latin-1"))
+    return parser
+
+
+def test_pieces_of_any_size_give_what_the_whole_line_gives() -> None:
+    rng = np.random.default_rng(7)
+    lines = [random_calibration(rng).upload_line() + "\r\n" for _ in range(20)]
+    good = lines[0]
+    lines += [good.replace(",", ",,", 1), good[:200] + "\n", good.replace("*", "0*"), good[:-4] + "00\r\n"]
+    for line in lines:
+        whole = _parse(line)
+        assert whole.taken == len(line) or whole.status == _core.CalTextStatus.ERROR
+        for size in (1, 2, 3, 7, 32, 64):
+            parser = _core.CalTextParser()
+            for start in range(0, len(line), size):
+                parser.push(line[start : start + size].encode("latin-1"))
+            assert (parser.status, parser.error, parser.error_field, parser.taken) == (
+                whole.status,
+                whole.error,
+                whole.error_field,
+                whole.taken,
+            )
+            assert parser.result() == whole.result()
+    assert _parse(lines[0]).status == _core.CalTextStatus.DONE
+
+
+def test_the_dollar_may_have_been_taken_already() -> None:
+    line = random_calibration(np.random.default_rng(3)).upload_line() + "\n"
+    without = _parse(line[1:])
+    assert without.status == _core.CalTextStatus.DONE and without.taken == len(line)
+    assert without.result() == _parse(line).result()
+
+
+def _replace(index: int, text: str) -> Callable[[str], str]:
+    """A change of a line: field `index` becomes `text` (the checksum made right)."""
+    return lambda line: _rebuild(line, lambda fields: [*fields[:index], text, *fields[index + 1 :]])
+
+
+@pytest.mark.parametrize(
+    ("change", "error", "field", "message"),
+    [
+        (lambda line: line[:-2] + ("00" if line[-2:] != "00" else "01"), "CHECKSUM", 38, "damaged on the way"),
+        (lambda line: line.partition("*")[0], "NO_CHECKSUM", 38, r"does not end in '\*'"),
+        (lambda line: line[:150], "TOO_FEW_FIELDS", None, "cut short"),
+        (lambda line: _rebuild(line, lambda f: [*f, "1"]), "TOO_MANY_FIELDS", 38, "one too many"),
+        (_replace(12, "1.234567890123456"), "FIELD_TOO_LONG", 12, "more than 16"),
+        (_replace(20, "1x"), "NUMBER", 20, r"\(m02\)"),
+        (_replace(16, "nan"), "NOT_FINITE", 16, r"\(oy\)"),
+        (lambda line: _rebuild(line, lambda f: [f[0], "3", *f[2:]]), "VERSION", 1, "version"),
+        (lambda line: "$LBCONF*00", "START", 0, "must start with"),
+        (_replace(36, "200"), "RANGE", 36, r"\(decl\)"),
+        (_replace(30, "3"), "MATRIX", 30, r"\(a00\)"),
+        (lambda line: line.replace(",", ",\t", 1), "CHARACTER", 1, "control character"),
+    ],
+)
+def test_refused_lines_name_the_reason_and_the_field(
+    change: Callable[[str], str], error: str, field: int | None, message: str
+) -> None:
+    line = change(random_calibration(np.random.default_rng(11)).upload_line())
+    parser = _parse(line + "\n")
+    assert parser.status == _core.CalTextStatus.ERROR
+    assert parser.error == getattr(_core.CalTextError, error)
+    if field is not None:
+        assert parser.error_field == field
+    with pytest.raises(ValueError, match=message):
+        _core.parse_calibration_line(line)
+    with pytest.raises(CalibrationError, match=re.escape(parser.message)):
+        Calibration.from_upload_line(line)
+
+
+def _rebuild(line: str, edit: Callable[[list[str]], list[str]]) -> str:
+    """The line with its fields edited and the checksum made right again."""
+    return _with_checksum(",".join(edit(line[1:].partition("*")[0].split(","))))
+
+
+def test_a_single_damaged_character_is_never_taken() -> None:
+    rng = np.random.default_rng(5)
+    line = random_calibration(rng).upload_line()
+    star = line.index("*")
+    for position in range(1, star):
+        for _ in range(3):
+            replacement = chr(int(rng.integers(0x20, 0x7F)))
+            if replacement == line[position]:
+                continue
+            damaged = line[:position] + replacement + line[position + 1 :]
+            assert _parse(damaged + "\n").status == _core.CalTextStatus.ERROR, damaged
+
+
+def test_a_cut_line_is_never_taken() -> None:
+    line = random_calibration(np.random.default_rng(6)).upload_line()
+    for length in range(len(line)):
+        parser = _parse(line[:length] + "\n")
+        assert parser.status == _core.CalTextStatus.ERROR
+        assert parser.error.name in ("START", "TOO_FEW_FIELDS", "NO_CHECKSUM"), (length, parser.error)
+    with pytest.raises(ValueError, match="more than one line"):
+        _core.parse_calibration_line(line + "\n" + line)
+
+
+def test_an_implausible_calibration_is_refused_by_the_host_as_by_the_board() -> None:
+    calibration = random_calibration(np.random.default_rng(8))
+    assert calibration.soft_iron is not None
+    calibration.soft_iron = calibration.soft_iron * 0.01  # fitted to a field in gauss, not µT
+    with pytest.raises(CalibrationError, match=r"matrix from field 30 \(a00\) cannot be a calibration"):
+        Calibration.from_upload_line(calibration.upload_line())
+
+
+# --- the numbers under the line ------------------------------------------------------
+
+
+def test_number_read_is_numpys_float32_of_the_text() -> None:
+    rng = np.random.default_rng(99)
+    values = rng.uniform(-1.0, 1.0, 20000) * 10.0 ** rng.uniform(-6, 4, 20000)
+    texts = [f"{v:.7g}" for v in values] + [f"{v:.9g}" for v in values[:5000]] + [f"{v:.3e}" for v in values[:5000]]
+    texts += ["0", "-0", "1e-45", "3.4028235e38", "1.17549435e-38", "16777217", ".5", "5.", "+1E+2"]
+    for text in texts:
+        assert np.float32(_core.number_read(text)) == np.float32(float(text)), text
+    for junk in ("", "1.2.3", " 1", "0x10", "1e", "infinity"):
+        with pytest.raises(ValueError, match="not a decimal number"):
+            _core.number_read(junk)
+    for text in ("nan", "-inf", "1e39"):
+        with pytest.raises(ValueError, match="not finite"):
+            _core.number_read(text)
+
+
+def test_significant_digits_read_back_exactly_and_as_python_formats_them() -> None:
+    rng = np.random.default_rng(100)
+    bits = rng.integers(0, 2**32, 20000, dtype=np.uint64).astype(np.uint32)
+    values = bits.view(np.float32)
+    values = values[np.isfinite(values)]
+    for value in values:
+        text = _core.number_format_significant(float(value))
+        assert np.float32(float(text)) == value or (value == 0 and text in ("0", "-0")), (value, text)
+        reference = next(
+            f"{float(value):.{p}g}" for p in (7, 8, 9) if p == 9 or np.float32(float(f"{float(value):.{p}g}")) == value
+        )
+        assert text == reference, (value, text, reference)
+    assert _core.number_format_significant(float("nan")) == ""
+
+
+def test_fixed_decimals_round_half_away_from_zero() -> None:
+    assert _core.number_format_fixed(12.345, 2) == "12.35"
+    assert _core.number_format_fixed(-0.001, 2) == "0.00"
+    assert _core.number_format_fixed(0.125, 2) == "0.13"
+    assert _core.number_format_fixed(float("inf"), 2) == ""
+    assert _core.number_format_fixed(3e9, 0) == ""
