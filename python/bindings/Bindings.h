@@ -103,5 +103,6 @@ void BindStillness(nb::module_ &module);
 void BindFilter(nb::module_ &module);
 void BindSeedFilter(nb::module_ &module);
 void BindCalibrationText(nb::module_ &module);
+void BindCalibrationStore(nb::module_ &module);
 
 }  // namespace laban_bindings

@@ -20,4 +20,5 @@ NB_MODULE(_core, module) {
     laban_bindings::BindFilter(module);
     laban_bindings::BindSeedFilter(module);
     laban_bindings::BindCalibrationText(module);
+    laban_bindings::BindCalibrationStore(module);
 }

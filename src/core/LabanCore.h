@@ -15,6 +15,7 @@
 #include "LabanAngle.h"
 #include "LabanAttitude.h"
 #include "LabanAxisMap.h"
+#include "LabanCalStore.h"
 #include "LabanCalText.h"
 #include "LabanCalibration.h"
 #include "LabanCommand.h"

@@ -2,7 +2,7 @@
 # test-arm builds every test_*.c here for an emulated Cortex-M3 and Cortex-M4F too (tests/arm).
 set(LABAN_C_TESTS test_mpu6050 test_hmc5883l test_qmc5883l test_attitude test_kalman2 test_quaternion
                    test_earth test_stillness test_filter
-                   test_seed_filter test_smooth test_sensors test_command test_number test_cal_text)
+                   test_seed_filter test_smooth test_sensors test_command test_number test_cal_text test_cal_store)
 
 foreach(test_name IN LISTS LABAN_C_TESTS)
   add_executable(${test_name} ${test_name}.c)
