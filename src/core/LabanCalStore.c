@@ -17,8 +17,8 @@
 #define OFFSET_VERSION 1u
 #define OFFSET_SEQUENCE 2u
 #define OFFSET_FLAGS 4u
-#define OFFSET_NUMBERS 5u
-#define OFFSET_CRC (LABAN_CALSTORE_SLOT_SIZE - 2u) /* 145 */
+#define OFFSET_FLOATS 5u
+#define OFFSET_CRC (LABAN_CALSTORE_SLOT_SIZE - 2u) /* 157 */
 
 typedef enum { SLOT_BLANK, SLOT_DAMAGED, SLOT_RECORD, SLOT_OTHER_FORMAT } SlotState;
 
@@ -105,17 +105,13 @@ LabanCalStoreReport LabanCalStoreLoad(LabanCalStore *const store, LabanCalibrati
     LabanCalibrationSetDefaults(set);
     const LabanCalStoreReport report = Scan(store);
     if (report.status == LABAN_CALSTORE_LOADED) {
+        /* the set's floats byte by byte, as they were saved (LABAN_CALIBRATION_FLOATS) */
         const uint16_t address = SlotAddress(store, report.slot);
-        set->flags = ReadByte(store, (uint16_t)(address + OFFSET_FLAGS));
-        for (uint8_t i = 0; i < LABAN_CALIBRATION_NUMBERS; i++) {
-            uint32_t bits = 0;
-            for (uint8_t k = 4; k-- > 0;) {
-                bits = bits << 8 | ReadByte(store, (uint16_t)(address + OFFSET_NUMBERS + 4u * i + k));
-            }
-            float value;
-            memcpy(&value, &bits, sizeof value);
-            LabanCalibrationSetSetNumber(set, i, value);
+        uint8_t *const bytes = (uint8_t *)set;
+        for (uint8_t i = 0; i < 4u * LABAN_CALIBRATION_FLOATS; i++) {
+            bytes[i] = ReadByte(store, (uint16_t)(address + OFFSET_FLOATS + i));
         }
+        set->flags = ReadByte(store, (uint16_t)(address + OFFSET_FLAGS));
     }
     return report;
 }
@@ -147,7 +143,7 @@ void LabanCalStoreBeginErase(LabanCalStore *const store) {
 
 bool LabanCalStoreIsBusy(const LabanCalStore *const store) { return store->job != JOB_NONE; }
 
-/* Byte `offset` (1..146) of the record being saved; the CRC bytes from store->crc. */
+/* Byte `offset` (1..158) of the record being saved; the CRC bytes from store->crc. */
 static uint8_t RecordByte(const LabanCalStore *const store, const uint8_t offset) {
     switch (offset) {
     case OFFSET_VERSION:
@@ -163,13 +159,8 @@ static uint8_t RecordByte(const LabanCalStore *const store, const uint8_t offset
     case OFFSET_CRC + 1u:
         return (uint8_t)(store->crc >> 8);
     default:
-        break;
+        return ((const uint8_t *)store->source)[offset - OFFSET_FLOATS]; /* the set's floats as they are */
     }
-    const uint8_t index = (uint8_t)((offset - OFFSET_NUMBERS) / 4u);
-    const float value = LabanCalibrationSetGetNumber(store->source, index);
-    uint32_t bits;
-    memcpy(&bits, &value, sizeof bits);
-    return (uint8_t)(bits >> (8u * ((offset - OFFSET_NUMBERS) % 4u)));
 }
 
 bool LabanCalStoreStep(LabanCalStore *const store) {
@@ -196,7 +187,7 @@ bool LabanCalStoreStep(LabanCalStore *const store) {
         return true;
     }
     const uint16_t slot = SlotAddress(store, store->target);
-    /* position 0: the marker cleared; 1..146: the record; 147: the marker set. */
+    /* position 0: the marker cleared; 1..158: the record; 159: the marker set. */
     while (store->position <= LABAN_CALSTORE_SLOT_SIZE) {
         const uint8_t position = store->position++;
         uint8_t value = LABAN_CALSTORE_MARKER;

@@ -4,28 +4,30 @@
  *        reset or power loss at any moment of a save.
  *
  * Layout, from the caller's base address (a parameter: the ATmega328P's EEPROM is
- * 1024 bytes; Laban takes [base, base + LABAN_CALSTORE_SIZE) = 294 bytes and leaves
- * the rest to the sketch). Slot s (0, 1) starts at base + s·147:
+ * 1024 bytes; Laban takes [base, base + LABAN_CALSTORE_SIZE) = 318 bytes and leaves
+ * the rest to the sketch). Slot s (0, 1) starts at base + s·159:
  *
  *   offset  bytes  field
  *        0      1  marker: 0x4C ('L') when the slot holds a record; 0xFF when not
  *        1      1  format version of the record: 1
  *        2      2  sequence number, little-endian, one more at every save (wrapping)
  *        4      1  flags (LABAN_CALIBRATION_*)
- *        5    140  the set's 35 numbers (LabanCalibrationSetGetNumber's order, the
- *                  $LBCAL line's), float32 little-endian: the soft iron as its upper
- *                  triangle, declination in degrees, field in µT
- *      145      2  CRC-16/CCITT-FALSE (polynomial 0x1021, initial 0xFFFF, no
- *                  reflection, no final XOR) of offsets 1..144, little-endian
+ *        5    152  the set's 38 floats (LABAN_CALIBRATION_FLOATS' order: gyroscope
+ *                  bias, rad/s, and matrix; accelerometer offset, m/s², and matrix;
+ *                  hard iron, µT, and soft iron, all nine; declination, degrees;
+ *                  field, µT), float32 little-endian, matrices by rows
+ *      157      2  CRC-16/CCITT-FALSE (polynomial 0x1021, initial 0xFFFF, no
+ *                  reflection, no final XOR) of offsets 1..156, little-endian
  *
  * A save writes the slot that does not hold the record in use: its marker first
- * (to 0xFF, if it was 0x4C), then offsets 1..144, then the CRC, then the marker
+ * (to 0xFF, if it was 0x4C), then offsets 1..156, then the CRC, then the marker
  * (0x4C) last. Until that last byte the slot is not a record, so a save cut short at
  * any byte (even with that byte torn) leaves the previous record in use; once it is
  * written the new record is complete. Bytes that already hold their value are not
  * written again (as EEPROM.update does): saving a set that changed little writes
  * little. The record in use is the slot with a marker, a right CRC and the newer
- * sequence number (compared modulo 2^16).
+ * sequence number (compared modulo 2^16). The floats are the set's own bytes (every
+ * Laban target is little-endian and lays them out alike: LabanCalibration.h checks).
  *
  * The EEPROM is reached through the caller's functions (LabanEeprom): on the AVR an
  * EEPROM byte write takes 3.4 ms, so a whole slot is half a second. Saving is
@@ -33,7 +35,7 @@
  * main loop, which writes at most one byte per call and only when the EEPROM is
  * ready (it returns at once otherwise). Erasing is incremental too, by the same Step
  * (two bytes: 7 ms would already cost a 400 Hz loop three samples without its FIFO).
- * Loading reads only (147·2 bytes, well under a millisecond) and waits for `ready`.
+ * Loading reads only (159·2 bytes, well under a millisecond) and waits for `ready`.
  */
 #ifndef LABAN_CAL_STORE_H
 #define LABAN_CAL_STORE_H
@@ -63,9 +65,9 @@ typedef struct {
 #define LABAN_CALSTORE_FORMAT 1u
 /** Marker of a slot that holds a record (offset 0), written last. */
 #define LABAN_CALSTORE_MARKER 0x4Cu
-/** Bytes of one slot: marker, version, sequence, flags, 35 floats, CRC. */
-#define LABAN_CALSTORE_SLOT_SIZE (5u + 4u * LABAN_CALIBRATION_NUMBERS + 2u)
-/** EEPROM bytes the store takes from its base address: two slots, 294. */
+/** Bytes of one slot: marker, version, sequence, flags, 38 floats, CRC: 159. */
+#define LABAN_CALSTORE_SLOT_SIZE (5u + 4u * LABAN_CALIBRATION_FLOATS + 2u)
+/** EEPROM bytes the store takes from its base address: two slots, 318. */
 #define LABAN_CALSTORE_SIZE (2u * LABAN_CALSTORE_SLOT_SIZE)
 
 /** What LabanCalStoreLoad found. In every case but LOADED the set is the defaults. */

@@ -4,6 +4,8 @@
  */
 #include "LabanCalibration.h"
 
+#include <string.h>
+
 const LabanSensorCalibration LabanSensorCalibrationIdentity = {
     {0.0f, 0.0f, 0.0f},
     {{{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}},
@@ -38,54 +40,50 @@ void LabanCalibrationApplyMany(const LabanSensorCalibration *const calibration, 
 }
 
 void LabanCalibrationSetDefaults(LabanCalibrationSet *const set) {
-    set->gyroscope = LabanSensorCalibrationIdentity;
-    set->accelerometer = LabanSensorCalibrationIdentity;
-    set->magnetometer = LabanSensorCalibrationIdentity;
-    set->declinationDeg = 0.0f;
-    set->fieldUt = 0.0f;
-    set->flags = 0;
+    /* zeros, then the three diagonals; no use of LabanSensorCalibrationIdentity, which
+     * the AVR would have to copy into RAM for this */
+    memset(set, 0, sizeof *set);
+    LabanSensorCalibration *const sensors[3] = {&set->gyroscope, &set->accelerometer, &set->magnetometer};
+    for (uint8_t s = 0; s < 3; s++) {
+        for (uint8_t i = 0; i < 3; i++) {
+            sensors[s]->matrix.m[i][i] = 1.0f;
+        }
+    }
 }
 
-/* Where number `index` lives; *mirror: the other half of a symmetric soft-iron pair
- * (the same place on the diagonal). NULL beyond 34. */
-static float *NumberAddress(LabanCalibrationSet *const set, const uint8_t index, float **const mirror) {
-    *mirror = NULL;
-    if (index >= LABAN_CALIBRATION_NUMBERS) {
-        return NULL;
-    }
+/* The float (LABAN_CALIBRATION_FLOATS' order) that number `index` is, and its mirror
+ * across the soft iron's diagonal (the same float on the diagonal). */
+static uint8_t FloatOfNumber(const uint8_t index, uint8_t *const mirror) {
+    uint8_t slot = index;
     if (index >= 33) {
-        return index == 33 ? &set->declinationDeg : &set->fieldUt;
+        slot = (uint8_t)(index + 3u); /* declination and field after the full soft iron */
+    } else if (index >= 27) {
+        /* the upper triangle 0..5 is the full matrix's 0 1 2 4 5 8 */
+        const uint8_t n = (uint8_t)(index - 27u);
+        const uint8_t element = (uint8_t)(n + (n >= 3u) + (n >= 5u ? 2u : 0u));
+        const uint8_t row = (uint8_t)(element / 3u);
+        const uint8_t column = (uint8_t)(element % 3u);
+        slot = (uint8_t)(27u + element);
+        *mirror = (uint8_t)(27u + column * 3u + row);
+        return slot;
     }
-    LabanSensorCalibration *const sensor =
-        index < 12 ? &set->gyroscope : (index < 24 ? &set->accelerometer : &set->magnetometer);
-    uint8_t i = (uint8_t)(index % 12u); /* 0..2 offset, then the matrix */
-    if (i < 3) {
-        return i == 0 ? &sensor->offset.x : (i == 1 ? &sensor->offset.y : &sensor->offset.z);
-    }
-    i = (uint8_t)(i - 3u);
-    uint8_t row = (uint8_t)(i / 3u);
-    uint8_t column = (uint8_t)(i % 3u);
-    if (index >= 24) { /* upper triangle: 0 (0,0) 1 (0,1) 2 (0,2) 3 (1,1) 4 (1,2) 5 (2,2) */
-        row = (uint8_t)((i >= 3u) + (i >= 5u));
-        column = (uint8_t)(i - row * (5u - row) / 2u);
-        *mirror = &sensor->matrix.m[column][row];
-    }
-    return &sensor->matrix.m[row][column];
+    *mirror = slot;
+    return slot;
 }
 
 float LabanCalibrationSetGetNumber(const LabanCalibrationSet *const set, const uint8_t index) {
-    float *mirror;
-    const float *const address = NumberAddress((LabanCalibrationSet *)set, index, &mirror);
-    return address != NULL ? *address : 0.0f;
+    float value = 0.0f;
+    uint8_t mirror;
+    if (index < LABAN_CALIBRATION_NUMBERS) {
+        memcpy(&value, (const uint8_t *)set + 4u * FloatOfNumber(index, &mirror), sizeof value);
+    }
+    return value;
 }
 
 void LabanCalibrationSetSetNumber(LabanCalibrationSet *const set, const uint8_t index, const float value) {
-    float *mirror;
-    float *const address = NumberAddress(set, index, &mirror);
-    if (address != NULL) {
-        *address = value;
-    }
-    if (mirror != NULL) {
-        *mirror = value;
+    uint8_t mirror;
+    if (index < LABAN_CALIBRATION_NUMBERS) {
+        memcpy((uint8_t *)set + 4u * FloatOfNumber(index, &mirror), &value, sizeof value);
+        memcpy((uint8_t *)set + 4u * mirror, &value, sizeof value);
     }
 }

@@ -59,6 +59,24 @@ typedef struct {
     uint8_t flags;                        /**< LABAN_CALIBRATION_* bits of the parts calibrated */
 } LabanCalibrationSet;
 
+/** The set's floats, one after the other from its start in this order: gyroscope
+ *  offset (3) and matrix (9, rows), accelerometer offset and matrix, magnetometer
+ *  offset and matrix (the soft iron in full), declination, field. The EEPROM record
+ *  stores them so (LabanCalStore.h). */
+#define LABAN_CALIBRATION_FLOATS 38
+
+/* Every Laban target lays float members out without padding and little-endian; the
+ * EEPROM record and the number access rely on it, and these fail to compile where it
+ * is not so. */
+#if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__) && __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "LabanCalibrationSet: the EEPROM record (LabanCalStore.h) stores the floats little-endian"
+#endif
+typedef char LabanCalibrationSetLayoutCheck[(offsetof(LabanCalibrationSet, gyroscope) == 0 &&
+                                             offsetof(LabanCalibrationSet, fieldUt) == 37 * sizeof(float) &&
+                                             offsetof(LabanCalibrationSet, flags) == 38 * sizeof(float))
+                                                ? 1
+                                                : -1];
+
 /** Every part neutral (offsets 0, matrices I), declination 0, field 0, flags 0. */
 void LabanCalibrationSetDefaults(LabanCalibrationSet *set);
 

@@ -2,7 +2,8 @@
  * over A cut after every possible number of byte writes (and with that byte torn)
  * loads exactly A, or exactly B once complete; damage falls back to the other slot;
  * both damaged is CORRUPT; sequence numbers wrap; an unknown format is reported and
- * kept; erase, also cut short; the EEPROM is touched only when ready, one byte a step. */
+ * kept; erase, also cut short; the EEPROM is touched only when ready, one byte a step;
+ * the set's defaults and its numbers at their members. */
 #include <string.h>
 
 #include "LabanCalStore.h"
@@ -107,6 +108,53 @@ static void FixCrc(Fake *const fake, const int slot) {
     bytes[LABAN_CALSTORE_SLOT_SIZE - 1] = (uint8_t)(crc >> 8);
 }
 
+/* LabanCalibrationSetDefaults, and each number of the $LBCAL order at its member (the
+ * soft iron's off-diagonal numbers at both halves), nothing else touched. */
+static void TestNumbers(void) {
+    LabanCalibrationSet defaults;
+    memset(&defaults, 0xA5, sizeof defaults);
+    LabanCalibrationSetDefaults(&defaults);
+    CHECK(memcmp(&defaults.gyroscope, &LabanSensorCalibrationIdentity, sizeof defaults.gyroscope) == 0);
+    CHECK(memcmp(&defaults.accelerometer, &LabanSensorCalibrationIdentity, sizeof defaults.accelerometer) == 0);
+    CHECK(memcmp(&defaults.magnetometer, &LabanSensorCalibrationIdentity, sizeof defaults.magnetometer) == 0);
+    CHECK(defaults.declinationDeg == 0.0f && defaults.fieldUt == 0.0f && defaults.flags == 0);
+    for (int index = 0; index < LABAN_CALIBRATION_NUMBERS + 2; index++) {
+        LabanCalibrationSet set = defaults;
+        LabanCalibrationSet expected = defaults;
+        const float value = 100.0f + (float)index;
+        LabanCalibrationSetSetNumber(&set, (uint8_t)index, value);
+        float *where[2] = {NULL, NULL};
+        LabanSensorCalibration *const sensors[3] = {&expected.gyroscope, &expected.accelerometer,
+                                                    &expected.magnetometer};
+        if (index < 24) {
+            LabanSensorCalibration *const sensor = sensors[index / 12];
+            const int i = index % 12;
+            where[0] = i < 3 ? (i == 0 ? &sensor->offset.x : i == 1 ? &sensor->offset.y : &sensor->offset.z)
+                             : &sensor->matrix.m[(i - 3) / 3][(i - 3) % 3];
+        } else if (index < 27) {
+            LabanVector3 *const b = &expected.magnetometer.offset;
+            where[0] = index == 24 ? &b->x : index == 25 ? &b->y : &b->z;
+        } else if (index < 33) {
+            static const int rows[6] = {0, 0, 0, 1, 1, 2};
+            static const int columns[6] = {0, 1, 2, 1, 2, 2};
+            const int row = rows[index - 27];
+            const int column = columns[index - 27];
+            where[0] = &expected.magnetometer.matrix.m[row][column];
+            where[1] = &expected.magnetometer.matrix.m[column][row];
+        } else if (index < 35) {
+            where[0] = index == 33 ? &expected.declinationDeg : &expected.fieldUt;
+        }
+        for (int k = 0; k < 2; k++) {
+            if (where[k] != NULL) {
+                *where[k] = value;
+            }
+        }
+        CHECK(SameSet(&set, &expected));
+        CHECK(LabanCalibrationSetGetNumber(&set, (uint8_t)index) == (index < 35 ? value : 0.0f));
+    }
+    CHECK(LabanCalibrationSetGetNumber(&defaults, 255) == 0.0f);
+}
+
 static void TestCrc(void) {
     uint16_t crc = 0xFFFF;
     for (const char *c = "123456789"; *c != '\0'; c++) {
@@ -116,7 +164,7 @@ static void TestCrc(void) {
 }
 
 static void TestLayout(void) {
-    CHECK(LABAN_CALSTORE_SLOT_SIZE == 147 && LABAN_CALSTORE_SIZE == 294);
+    CHECK(LABAN_CALSTORE_SLOT_SIZE == 159 && LABAN_CALSTORE_SIZE == 318);
     Fake fake;
     FakeBlank(&fake);
     LabanCalibrationSet set;
@@ -131,19 +179,31 @@ static void TestLayout(void) {
     Save(&fake, &a);
     const uint8_t *const slot = fake.bytes + BASE;
     CHECK(slot[0] == 0x4C && slot[1] == 1 && slot[2] == 0 && slot[3] == 0 && slot[4] == a.flags);
-    for (uint8_t i = 0; i < LABAN_CALIBRATION_NUMBERS; i++) {
-        const float value = LabanCalibrationSetGetNumber(&a, i);
+    /* the 38 floats in the set's order, little-endian, the soft iron in full */
+    const float floats[LABAN_CALIBRATION_FLOATS] = {
+        a.gyroscope.offset.x, a.gyroscope.offset.y, a.gyroscope.offset.z, a.gyroscope.matrix.m[0][0],
+        a.gyroscope.matrix.m[0][1], a.gyroscope.matrix.m[0][2], a.gyroscope.matrix.m[1][0], a.gyroscope.matrix.m[1][1],
+        a.gyroscope.matrix.m[1][2], a.gyroscope.matrix.m[2][0], a.gyroscope.matrix.m[2][1], a.gyroscope.matrix.m[2][2],
+        a.accelerometer.offset.x, a.accelerometer.offset.y, a.accelerometer.offset.z, a.accelerometer.matrix.m[0][0],
+        a.accelerometer.matrix.m[0][1], a.accelerometer.matrix.m[0][2], a.accelerometer.matrix.m[1][0],
+        a.accelerometer.matrix.m[1][1], a.accelerometer.matrix.m[1][2], a.accelerometer.matrix.m[2][0],
+        a.accelerometer.matrix.m[2][1], a.accelerometer.matrix.m[2][2], a.magnetometer.offset.x,
+        a.magnetometer.offset.y, a.magnetometer.offset.z, a.magnetometer.matrix.m[0][0], a.magnetometer.matrix.m[0][1],
+        a.magnetometer.matrix.m[0][2], a.magnetometer.matrix.m[1][0], a.magnetometer.matrix.m[1][1],
+        a.magnetometer.matrix.m[1][2], a.magnetometer.matrix.m[2][0], a.magnetometer.matrix.m[2][1],
+        a.magnetometer.matrix.m[2][2], a.declinationDeg, a.fieldUt};
+    for (int i = 0; i < LABAN_CALIBRATION_FLOATS; i++) {
         uint32_t bits;
-        memcpy(&bits, &value, sizeof bits);
+        memcpy(&bits, &floats[i], sizeof bits);
         for (int k = 0; k < 4; k++) {
             CHECK(slot[5 + 4 * i + k] == (uint8_t)(bits >> (8 * k))); /* little-endian */
         }
     }
     uint16_t crc = 0xFFFF;
-    for (int i = 1; i < 145; i++) {
+    for (int i = 1; i < 157; i++) {
         crc = LabanCalStoreCrc16(crc, slot[i]);
     }
-    CHECK(slot[145] == (uint8_t)crc && slot[146] == (uint8_t)(crc >> 8));
+    CHECK(slot[157] == (uint8_t)crc && slot[158] == (uint8_t)(crc >> 8));
     for (int i = 0; i < EEPROM_SIZE; i++) {
         if (i < BASE || i >= BASE + (int)LABAN_CALSTORE_SLOT_SIZE) {
             CHECK(fake.bytes[i] == 0xFF); /* nothing else touched */
@@ -426,6 +486,7 @@ static void TestSize(void) {
 
 int main(void) {
     TestCrc();
+    TestNumbers();
     TestLayout();
     TestInterruptedSaves();
     TestSkipsBytesThatHoldTheirValue();

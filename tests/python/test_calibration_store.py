@@ -24,11 +24,16 @@ def test_crc_is_crc16_ccitt_false_as_binascii_computes_it() -> None:
 
 
 def expected_slot(line: str, sequence: int) -> bytes:
-    """A slot as docs/protocol.md ("Storage") lays it out."""
+    """A slot as docs/protocol.md ("Storage") lays it out: the set's 38 floats, the soft
+    iron in full."""
     data = _core.parse_calibration_line(line)
     flags = data["flags"]
     assert isinstance(flags, int)
-    body = struct.pack("<BHB35f", _core.CALSTORE_FORMAT, sequence, flags, *parsed_numbers(data))
+    floats = np.concatenate(
+        [np.ravel(data[name]) for name in ("gyro_bias", "gyro_matrix", "accel_offset", "accel_matrix", "hard_iron")]
+        + [np.ravel(data["soft_iron"]), [data["declination_deg"], data["field_ut"]]]
+    )
+    body = struct.pack("<BHB38f", _core.CALSTORE_FORMAT, sequence, flags, *floats)
     return bytes([0x4C]) + body + struct.pack("<H", binascii.crc_hqx(body, 0xFFFF))
 
 
@@ -39,13 +44,14 @@ def test_the_slots_are_laid_out_as_documented_and_alternate() -> None:
     assert _core.eeprom_load(image, base)[0] == "empty"
     lines = [random_calibration(rng).upload_line() for _ in range(5)]
     slot_size = _core.CALSTORE_SLOT_SIZE
-    assert slot_size == 147 and _core.CALSTORE_SIZE == 294
+    assert slot_size == 159 and _core.CALSTORE_SIZE == 318
     for sequence, line in enumerate(lines):
         image = _core.eeprom_save_line(image, base, line)
         slot = sequence % 2
         start = base + slot * slot_size
         assert image[start : start + slot_size] == expected_slot(line, sequence)
-        assert image[:base] == bytes([0xFF]) * base and image[base + 2 * slot_size :] == bytes([0xFF]) * (1024 - 358)
+        end = base + 2 * slot_size
+        assert image[:base] == bytes([0xFF]) * base and image[end:] == bytes([0xFF]) * (1024 - end)
         status, loaded_slot, loaded_sequence, flags, numbers = _core.eeprom_load(image, base)
         assert (status, loaded_slot, loaded_sequence) == ("loaded", slot, sequence)
         assert flags == Calibration.from_upload_line(line).flags()
