@@ -460,7 +460,7 @@ static void TestStepsWaitForTheEeprom(void) {
     }
     CHECK(!LabanCalStoreIsBusy(&store));
     CHECK(fake.violations == 0);
-    CHECK(writes <= LABAN_CALSTORE_SLOT_SIZE - 1 && writes > 130); /* a blank slot: its bytes not 0xFF already */
+    CHECK(writes <= (long)LABAN_CALSTORE_SLOT_SIZE - 1 && writes > 130); /* a blank slot: its bytes not 0xFF already */
     CHECK(steps >= writes * 4);
     printf("a save into a blank slot: %ld writes in %ld steps\n", writes, steps);
     /* a save started again part-way (the set changed): the same slot, the same number */
