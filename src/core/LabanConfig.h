@@ -16,6 +16,13 @@
  * the update function itself, one at the start of each stage, in the order they run
  * (a helper that several stages call would give its time to whichever stage called it
  * last); a marker inside a loop costs one cycle per pass.
+ *
+ * Out-of-line functions. LABAN_NOINLINE keeps a function out of line where the
+ * compiler would inline it (GCC and Clang; nothing elsewhere, where it only costs
+ * size). The estimators' slow paths use it on the ATmega328P: there every float
+ * operation is a call, and a function inlined into a large caller shares that caller's
+ * stack frame, whose far slots cost extra instructions at each use. It changes no
+ * result: the same operations run in the same order.
  */
 #ifndef LABAN_CONFIG_H
 #define LABAN_CONFIG_H
@@ -50,6 +57,15 @@ extern "C" {
 #ifndef LABAN_STAGE
 /** Marks the start of stage n (one of the LABAN_STAGE_* numbers); nothing by default. */
 #define LABAN_STAGE(n) ((void)0)
+#endif
+
+#ifndef LABAN_NOINLINE
+#if defined(__GNUC__)
+/** Keeps a function out of line (docs above); nothing on compilers without the attribute. */
+#define LABAN_NOINLINE __attribute__((noinline))
+#else
+#define LABAN_NOINLINE
+#endif
 #endif
 
 /** Stage numbers (1..15). The bench reports the update as the sum of all of them. */

@@ -39,6 +39,18 @@ static float Clamp(const float x, const float limit) { return x > limit ? limit 
 
 static float Minimum(const float a, const float b) { return a < b ? a : b; }
 
+static float Square(const float x) { return x * x; }
+
+LABAN_NOINLINE static float RadiansSquared(const float degrees) { return Square(LabanRadiansFromDegrees(degrees)); }
+
+/* One Newton step for 1/|x|, x·(3 - |x|²)/2: unit length for an x within about 1e-3 of it. */
+static void UnitStep(float *const x, const size_t n) {
+    const float scale = 1.5f - 0.5f * LabanVectorDot(x, x, n);
+    for (size_t i = 0; i < n; i++) {
+        x[i] *= scale;
+    }
+}
+
 void LabanFilterSetSettings(LabanFilter *const filter, const LabanFilterSettings *const settings) {
     const LabanFilterSettings *const s = settings != NULL ? settings : &LabanFilterDefaultSettings;
     LabanFilterCoefficients *const c = &filter->coefficients;
@@ -47,16 +59,12 @@ void LabanFilterSetSettings(LabanFilter *const filter, const LabanFilterSettings
     c->magRate = Reciprocal(s->magTimeConstant);
     c->restMagRate = Reciprocal(s->restMagTimeConstant);
     c->headingLimit = LabanRadiansFromDegrees(s->headingErrorLimit);
-    c->tolerance2 = 0.01f * s->magTolerance;
-    c->tolerance2 *= c->tolerance2;
-    c->biasVariance0 = LabanRadiansFromDegrees(s->biasUncertainty);
-    c->biasVariance0 *= c->biasVariance0;
-    c->biasWalk2 = LabanRadiansFromDegrees(s->biasInstability);
-    c->biasWalk2 *= c->biasWalk2;
-    c->biasNoise2 = LabanRadiansFromDegrees(s->biasMeasurementNoise);
-    c->biasNoise2 *= c->biasNoise2;
+    c->tolerance2 = Square(0.01f * s->magTolerance);
+    c->biasVariance0 = RadiansSquared(s->biasUncertainty);
+    c->biasWalk2 = RadiansSquared(s->biasInstability);
+    c->biasNoise2 = RadiansSquared(s->biasMeasurementNoise);
     c->biasLimit = LabanRadiansFromDegrees(s->biasInnovationLimit);
-    c->inversePush2 = Reciprocal(s->biasPushScale * s->biasPushScale);
+    c->inversePush2 = Reciprocal(Square(s->biasPushScale));
     c->restBiasRate = Reciprocal(s->restBiasTimeConstant);
     LabanLevelTurnTo(c->declinationTurn, -LabanRadiansFromDegrees(s->declination));
     LabanStillnessSetSettings(&filter->rest, &s->rest);
@@ -72,22 +80,22 @@ void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings 
     filter->biasVariance = filter->coefficients.biasVariance0;
 }
 
-/* A vector summed over the block (sum, n samples) turned into I. While the samples
- * were read the body turned: sample k, read lag_k before the block's end, is turned
- * back by φ_k = ω·lag_k (ω the block's rate) to belong with the strapdown orientation
- * at the end. To first order that is v_k - ω × (lag_k v_k), exact whatever v does
- * within the block (an acceleration that swings with the rotation, say) given
- * lagged = Σ lag_k v_k; the second order, ω × (ω × lagged)·lag/2 with `lag` the mean
- * lag, leaves a direction error of φ³/6 (1e-4 rad at 200°/s over 40 ms). */
-static void IntoInertial(const LabanFilter *const filter, float *const out, const float *const sum,
-                         const float *const lagged, const float inverseCount, const float *const rate,
-                         const float lag) {
-    float mean[3] = {0.0f, 0.0f, 0.0f};
-    float moment[3] = {0.0f, 0.0f, 0.0f};
+/* The block's field turned into I (out), from its mean in the body (left by CloseBlock,
+ * used up here). While the fields were read the body turned: field k, read lag_k
+ * before the block's end, is turned back by φ_k = ω·lag_k (ω the block's rate) to
+ * belong with the strapdown orientation at the end. To first order that is
+ * m_k - ω × (lag_k m_k); the field is near constant over a block, so Σ lag_k m_k ≈
+ * lag Σ m_k with `lag` the mean lag; the second order, ω × (ω × lag m)·lag/2, leaves a
+ * direction error of φ³/6 (1e-4 rad at 200°/s over 40 ms). */
+LABAN_NOINLINE static void FieldIntoInertial(LabanFilter *const filter, float *const out, const float *const rate) {
+    const float inverse = 1.0f / filter->fieldCount;
+    const float lag = filter->block.duration - filter->fieldTimes * inverse;
+    float *const mean = filter->sums.closed.field;
+    float moment[3];
     float first[3];
     float second[3];
-    LabanVectorAxpy(mean, inverseCount, sum, 3);
-    LabanVectorAxpy(moment, inverseCount, lagged, 3);
+    LabanVectorScale(moment, lag, filter->fieldSum, 3);
+    LabanVectorScale(moment, inverse, moment, 3);
     LabanVectorCross(first, rate, moment);
     LabanVectorCross(second, rate, first);
     LabanVectorAxpy(mean, -1.0f, first, 3);
@@ -97,10 +105,10 @@ static void IntoInertial(const LabanFilter *const filter, float *const out, cons
 
 /* The first reading: the strapdown frame starts level (its roll and pitch), and the
  * heading from the first reading's field (nullable; else 0 until the first field). */
-static void Start(LabanFilter *const filter, const float *const accelerometer, const float *const field) {
+LABAN_NOINLINE static void Start(LabanFilter *const filter, const float *const accelerometer,
+                                 const float *const field) {
     if (!LabanLevelUprightTo(filter->strapdown, accelerometer, NULL)) {
-        filter->strapdown[0] = 1.0f; /* a zero or downward reading: wait for another */
-        return;
+        return; /* a zero or downward reading (the strapdown stays the identity): wait for another */
     }
     if (field != NULL) {
         float level[3];
@@ -115,26 +123,28 @@ static void Start(LabanFilter *const filter, const float *const accelerometer, c
 
 /* Inclination: gravity in I low-passed by two stages; writes the correction's change
  * (a rotation vector in I, rad) once the start-up is over, else zero. */
-static void CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
-                               float *const drift) {
+LABAN_NOINLINE static void CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
+                                              float *const drift) {
     /* drift: float[2], the change's (x, y); its z is 0. At start-up the blocks are
      * averaged by their samples (a block of n weighs n), as single readings would be. */
     const float rate = filter->coefficients.accelStageRate;
     const float samples = filter->block.count;
+    float *const first = filter->accelStage[0];
+    float *const second = filter->accelStage[1];
     bool startUp;
     const float k = LabanLevelGain(dt, rate, filter->accelCount / samples, &startUp);
-    LabanVectorBlend(filter->accelStage[0], accel, k, 3);
+    LabanVectorBlend(first, accel, k, 3);
     /* At start-up the first stage is the average of all blocks so far; a second average
      * of those averages would keep the first readings' weight for longer. */
-    LabanVectorBlend(filter->accelStage[1], filter->accelStage[0], startUp ? 1.0f : k, 3);
+    LabanVectorBlend(second, first, startUp ? 1.0f : k, 3);
     filter->accelCount += samples;
-    float correction[2] = {filter->correction[0], filter->correction[1]};
-    (void)LabanLevelUprightTo(filter->inclination, filter->accelStage[1], correction);
-    LabanVectorClear(drift, 2);
+    memcpy(drift, filter->correction, sizeof filter->correction); /* unchanged if no upright exists */
+    (void)LabanLevelUprightTo(filter->inclination, second, filter->correction);
     if (!startUp && filter->accelCount / samples * dt * rate > 2.0f) {
-        LabanVectorSubtract(drift, correction, filter->correction, 2);
+        LabanVectorSubtract(drift, filter->correction, drift, 2);
+    } else {
+        LabanVectorClear(drift, 2);
     }
-    memcpy(filter->correction, correction, sizeof correction);
 }
 
 /* True when the field (its horizontal and vertical parts in the level frame, µT) is
@@ -167,7 +177,7 @@ static void FollowCandidate(LabanFilter *const filter, const bool follow, const 
  * against the reference) and returns true when it may correct the heading. A disturbed
  * field that stays steady while the body turns far enough becomes the reference, and
  * the heading starts again. */
-static bool AcceptField(LabanFilter *const filter, const float *const field, const float dt) {
+LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *const field, const float dt) {
     const float smooth = LabanLevelGain(dt, 1.0f / INDICATOR_TIME_CONSTANT, filter->smoothCount, NULL);
     filter->smoothCount += 1.0f;
     LabanVectorBlend(filter->fieldSmooth, field, smooth, 2);
@@ -203,21 +213,20 @@ static bool AcceptField(LabanFilter *const filter, const float *const field, con
 }
 
 /* Heading: the block's field turned into I and levelled; writes the heading
- * correction's drift (a turn about Up, seen in I, rad) for the bias, or zero. */
-static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial, const bool still,
-                           float *const drift) {
+ * correction's drift (a turn about Up, seen in I, rad) for the bias, or leaves it zero. */
+LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial,
+                                          const bool still, float *const drift) {
     const LabanFilterCoefficients *const c = &filter->coefficients;
+    const float *const h = filter->heading;
     const float dt = filter->fieldTime;
-    const float fields = filter->fieldCount;
     float level[3];
-    LabanVectorClear(drift, 3);
     LabanVectorRotate(level, filter->inclination, fieldInertial, false);
-    /* The turn about Up (w, z) by its angle's cosine and sine. */
-    const float cosine = filter->heading[0] * filter->heading[0] - filter->heading[1] * filter->heading[1];
-    const float sine = 2.0f * filter->heading[0] * filter->heading[1];
-    const float north = cosine * level[0] - sine * level[1];
-    const float west = sine * level[0] + cosine * level[1];
-    const float horizontal2 = north * north + west * west;
+    /* The level field's horizontal part turned by the heading: the turn about Up (w, z)
+     * by its angle's cosine and sine. */
+    const float turn[2] = {h[0] * h[0] - h[1] * h[1], 2.0f * h[0] * h[1]};
+    float horizontal[2]; /* north, west */
+    LabanLevelTurnProduct(horizontal, turn, level, 2);
+    const float horizontal2 = LabanVectorDot(horizontal, horizontal, 2);
     const float norm2 = horizontal2 + level[2] * level[2];
     if (!(horizontal2 > 1e-6f * norm2) || !isfinite(norm2)) {
         return;
@@ -228,14 +237,15 @@ static void CorrectHeading(LabanFilter *const filter, const float *const fieldIn
     }
     const bool warm = filter->headingTime >= HEADING_WARM_UP;
     /* Settled, an error beyond the limit counts as the limit. */
-    const float error = LabanLevelHeadingError(north, west, warm ? c->headingLimit : (float)INFINITY);
+    const float error =
+        LabanLevelHeadingError(horizontal[0], horizontal[1], warm ? c->headingLimit : (float)INFINITY);
     bool startUp;
-    const float gain =
-        LabanLevelGain(dt, still ? c->restMagRate : c->magRate, filter->magCount / fields, &startUp);
+    const float fields = filter->fieldCount;
+    const float gain = LabanLevelGain(dt, still ? c->restMagRate : c->magRate, filter->magCount / fields, &startUp);
     const float change = -gain * error;
-    float turn[2];
-    LabanLevelTurnTo(turn, change);
-    LabanLevelCompose(filter->heading, turn, filter->heading);
+    float step[2];
+    LabanLevelTurnTo(step, change);
+    LabanLevelCompose(filter->heading, step, filter->heading);
     filter->magCount += fields;
     filter->headingTime += dt;
     if (warm && !startUp && filter->fieldProven) {
@@ -244,15 +254,15 @@ static void CorrectHeading(LabanFilter *const filter, const float *const fieldIn
         const float *const q = filter->inclination;
         drift[0] = -2.0f * q[0] * q[2] * change;
         drift[1] = 2.0f * q[0] * q[1] * change;
-        drift[2] = (1.0f - 2.0f * (q[1] * q[1] + q[2] * q[2])) * change;
+        drift[2] = (1.0f - 2.0f * LabanVectorDot(&q[1], &q[1], 2)) * change;
     }
 }
 
 /* One word on the bias from a correction's drift (rad in I over the block): a scalar
  * Kalman update against noise `noise2` ((rad/s)²), the word limited, the variance
  * reduced by the share of the three axes it tells about. */
-static void LearnBias(LabanFilter *const filter, const float *const drift, const float noise2, const float share,
-                      const float inverseDt) {
+LABAN_NOINLINE static void LearnBias(LabanFilter *const filter, const float *const drift, const float noise2,
+                                     const float share, const float inverseDt) {
     if (drift[0] == 0.0f && drift[1] == 0.0f && drift[2] == 0.0f) {
         return;
     }
@@ -266,37 +276,33 @@ static void LearnBias(LabanFilter *const filter, const float *const drift, const
     filter->biasVariance *= 1.0f - share * gain;
 }
 
-/* The block's mean gyroscope (rad/s) and its rate less the bias. */
-static void BlockRate(const LabanFilter *const filter, float *const gyro, float *const rate) {
-    LabanVectorClear(gyro, 3);
-    LabanVectorAxpy(gyro, 1.0f / filter->block.count, filter->block.gyroSum, 3);
-    LabanVectorSubtract(rate, gyro, filter->bias, 3);
-}
-
-/* The first half of a block's corrections, when it closes: inclination and rest. */
-static void CloseBlock(LabanFilter *const filter) {
+/* The first half of a block's corrections, when it closes: inclination and rest. The
+ * block's sums of turns are spent here; their place keeps the block's mean gyroscope
+ * and field for the second half. */
+LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
     LabanFilterHalf *const half = &filter->half;
     const LabanStillnessBlock *const block = &filter->block;
     const float dt = block->duration;
-    float gyro[3];
+    const float inverse = 1.0f / block->count;
     float rate[3];
     float accel[3];
-    float push[3];
-    BlockRate(filter, gyro, rate);
     {
         /* Σ φ_k × a_k = Φ × Σ a_k - Σ Φ_k × a_k: the exact first-order turn of each sample. */
-        const float inverse = 1.0f / block->count;
-        float mean[3] = {0.0f, 0.0f, 0.0f};
+        float mean[3];
         float first[3];
-        LabanVectorAxpy(mean, inverse, block->accelSum, 3);
-        LabanVectorCross(first, filter->angle, block->accelSum);
-        LabanVectorAxpy(first, -1.0f, filter->accelMoment, 3);
+        LabanVectorScale(mean, inverse, block->accelSum, 3);
+        LabanVectorCross(first, filter->sums.open.angle, block->accelSum);
+        LabanVectorAxpy(first, -1.0f, filter->sums.open.accelMoment, 3);
         LabanVectorAxpy(mean, -inverse, first, 3);
         LabanVectorRotate(accel, filter->strapdown, mean, false);
     }
-    const float rateGain = dt < RATE_TIME_CONSTANT ? dt * (1.0f / RATE_TIME_CONSTANT) : 1.0f;
-    filter->rateSquare += rateGain * (LabanVectorDot(rate, rate, 3) - filter->rateSquare);
+    float *const gyro = filter->sums.closed.gyro;
+    LabanVectorScale(gyro, inverse, block->gyroSum, 3);
+    LabanVectorSubtract(rate, gyro, filter->bias, 3);
+    const float rateSquare = LabanVectorDot(rate, rate, 3);
+    LabanVectorBlend(&filter->rateSquare, &rateSquare, Minimum(dt * (1.0f / RATE_TIME_CONSTANT), 1.0f), 1);
+    float push[3];
     LabanVectorSubtract(push, accel, filter->accelStage[1], 3);
     half->push2 = LabanVectorDot(push, push, 3);
     CorrectInclination(filter, accel, dt, half->accelDrift);
@@ -304,32 +310,26 @@ static void CloseBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_REST);
     (void)LabanStillnessUpdateBlock(&filter->rest, block);
     if (filter->fieldCount > 0.0f) {
-        float mean[3] = {0.0f, 0.0f, 0.0f};
-        LabanVectorAxpy(mean, 1.0f / filter->fieldCount, filter->fieldSum, 3);
-        LabanStillnessUpdateField(&filter->rest, mean);
+        LabanVectorScale(filter->sums.closed.field, 1.0f / filter->fieldCount, filter->fieldSum, 3);
+        LabanStillnessUpdateField(&filter->rest, filter->sums.closed.field);
     }
     half->still = LabanStillnessIsStill(&filter->rest);
     half->pending = true;
 }
 
 /* The second half, on the next sample (before its strapdown step): heading and bias. */
-static void FinishBlock(LabanFilter *const filter) {
+LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
     const LabanFilterCoefficients *const c = &filter->coefficients;
     LabanFilterHalf *const half = &filter->half;
-    const LabanStillnessBlock *const block = &filter->block;
-    const float dt = block->duration;
-    float gyro[3];
+    const float dt = filter->block.duration;
+    const float *const gyro = filter->sums.closed.gyro;
     float rate[3];
     float magDrift[3] = {0.0f, 0.0f, 0.0f};
-    BlockRate(filter, gyro, rate);
+    LabanVectorSubtract(rate, gyro, filter->bias, 3);
     if (filter->fieldCount > 0.0f) {
-        const float inverseFields = 1.0f / filter->fieldCount;
-        const float lag = dt - filter->fieldTimes * inverseFields; /* the fields' mean lag */
-        float lagged[3] = {0.0f, 0.0f, 0.0f}; /* the field is near constant over a block: Σ lag_j m_j ≈ lag Σ m_j */
         float field[3];
-        LabanVectorAxpy(lagged, lag, filter->fieldSum, 3);
-        IntoInertial(filter, field, filter->fieldSum, lagged, inverseFields, rate, lag);
+        FieldIntoInertial(filter, field, rate);
         CorrectHeading(filter, field, half->still, magDrift);
         filter->fieldTime = 0.0f;
     }
@@ -341,7 +341,7 @@ static void FinishBlock(LabanFilter *const filter) {
         /* The estimate's variance as the low-pass filter carries it: the old error fades
          * as (1 - k)², the block mean's noise adds k²·σ²/n; never below the rest's floor. */
         const float floor = REST_BIAS_UNCERTAINTY * REST_BIAS_UNCERTAINTY;
-        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / block->count;
+        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / filter->block.count;
         const float next = (1.0f - k) * (1.0f - k) * filter->biasVariance + k * k * noise;
         filter->biasVariance = next > floor ? next : floor;
     } else if (dt > 0.0f) {
@@ -357,13 +357,17 @@ static void FinishBlock(LabanFilter *const filter) {
      * it by θ²/8); a full normalisation if it ever strays. */
     float *const q = filter->strapdown;
     const float norm2 = LabanVectorDot(q, q, 4);
-    const float scale = LabanAbsolute(norm2 - 1.0f) < 0.01f ? 1.5f - 0.5f * norm2 : 1.0f / sqrtf(norm2);
-    for (size_t i = 0; i < 4; i++) {
-        q[i] *= scale;
+    if (LabanAbsolute(norm2 - 1.0f) < 0.01f) {
+        UnitStep(q, 4);
+    } else {
+        const float scale = 1.0f / sqrtf(norm2);
+        for (size_t i = 0; i < 4; i++) {
+            q[i] *= scale;
+        }
     }
     LabanStillnessBlockClear(&filter->block);
-    LabanVectorClear(filter->accelMoment, 3);
-    LabanVectorClear(filter->angle, 3);
+    LabanVectorClear(filter->sums.open.accelMoment, 3);
+    LabanVectorClear(filter->sums.open.angle, 3);
     LabanVectorClear(filter->fieldSum, 3);
     filter->fieldTimes = 0.0f;
     filter->fieldCount = 0.0f;
@@ -375,7 +379,7 @@ static void FinishBlock(LabanFilter *const filter) {
  * block began, Φ += 2h. Written out, not in loops: it runs every sample. */
 static void Integrate(LabanFilter *const filter, const float *const gyro, const float dt) {
     float *const q = filter->strapdown;
-    float *const angle = filter->angle;
+    float *const angle = filter->sums.open.angle;
     const float half = 0.5f * dt;
     const float hx = (gyro[0] - filter->bias[0]) * half;
     const float hy = (gyro[1] - filter->bias[1]) * half;
@@ -393,8 +397,8 @@ static void Integrate(LabanFilter *const filter, const float *const gyro, const 
 /* The block's sums (LabanStillnessBlock) and Σ Φ_k × a_k, for turning its mean
  * accelerometer into I exactly to first order (CloseBlock). */
 static void Accumulate(LabanFilter *const filter, const float *const gyro, const float *const accel, const float dt) {
-    const float *const angle = filter->angle;
-    float *const moment = filter->accelMoment;
+    const float *const angle = filter->sums.open.angle;
+    float *const moment = filter->sums.open.accelMoment;
     moment[0] += angle[1] * accel[2] - angle[2] * accel[1];
     moment[1] += angle[2] * accel[0] - angle[0] * accel[2];
     moment[2] += angle[0] * accel[1] - angle[1] * accel[0];
@@ -447,21 +451,22 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
 LabanQuaternion LabanFilterGetQuaternion(const LabanFilter *const filter) {
     float turn[2];
     float product[4];
+    float q[4];
     LabanLevelCompose(turn, filter->coefficients.declinationTurn, filter->heading);
     LabanVectorMultiply(product, filter->inclination, filter->strapdown);
-    /* turn ⊗ product for a turn about Up (w, 0, 0, z), scaled to unit length by one
-     * Newton step (the strapdown's norm grows by up to 1e-5 within a block). */
-    const float q[4] = {turn[0] * product[0] - turn[1] * product[3], turn[0] * product[1] - turn[1] * product[2],
-                        turn[0] * product[2] + turn[1] * product[1], turn[0] * product[3] + turn[1] * product[0]};
-    const float scale = 1.5f - 0.5f * LabanVectorDot(q, q, 4);
-    const LabanQuaternion unit = {q[0] * scale, q[1] * scale, q[2] * scale, q[3] * scale};
+    /* Scaled to unit length by one Newton step (the strapdown's norm grows by up to 1e-5
+     * within a block). */
+    LabanLevelTurnProduct(q, turn, product, 4);
+    UnitStep(q, 4);
+    const LabanQuaternion unit = {q[0], q[1], q[2], q[3]};
     return unit;
 }
 
 LabanQuaternion LabanFilterGetStrapdown(const LabanFilter *const filter) {
-    const float *const q = filter->strapdown;
-    const float scale = 1.5f - 0.5f * LabanVectorDot(q, q, 4); /* unit length, as GetQuaternion */
-    const LabanQuaternion strapdown = {q[0] * scale, q[1] * scale, q[2] * scale, q[3] * scale};
+    float q[4];
+    memcpy(q, filter->strapdown, sizeof q);
+    UnitStep(q, 4); /* unit length, as GetQuaternion */
+    const LabanQuaternion strapdown = {q[0], q[1], q[2], q[3]};
     return strapdown;
 }
 

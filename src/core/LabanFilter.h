@@ -176,39 +176,47 @@ typedef struct {
 
 /** Filter state: plain data, stack-allocatable, copied to save and restore. Private: use the functions. */
 typedef struct {
-    LabanFilterSettings settings;
-    LabanFilterCoefficients coefficients;
-    LabanStillness rest;
+    float strapdown[4]; /**< body -> I (w, x, y, z) */
+    float bias[3];      /**< rad/s, body frame */
+    union {
+        struct {
+            float angle[3];       /**< Φ, the body's turn since the block began (body frame), rad */
+            float accelMoment[3]; /**< Σ Φ_k × a_k over the block, rad·m/s² */
+        } open;                   /**< while the block is summed */
+        struct {
+            float gyro[3];  /**< the block's mean gyroscope, rad/s */
+            float field[3]; /**< its mean field, µT (when it has one) */
+        } closed;           /**< between the block's two halves (no sample is summed then) */
+    } sums;
+    float fieldSum[3];         /**< Σ field over the block, body frame, µT */
+    float fieldTimes;          /**< Σ of each field's time within the block, s */
+    float fieldCount;          /**< fields in fieldSum */
+    float fieldTime;           /**< s since the last field was used */
     LabanStillnessBlock block; /**< the samples since the last correction (kept until its second half) */
     LabanFilterHalf half;
-    float angle[3];          /**< Φ, the body's turn since the block began (body frame), rad */
-    float accelMoment[3];    /**< Σ Φ_k × a_k over the block, rad·m/s² */
-    float fieldSum[3];       /**< Σ field over the block, body frame, µT */
-    float fieldTimes;        /**< Σ of each field's time within the block, s */
-    float fieldCount;        /**< fields in fieldSum */
-    float fieldTime;         /**< s since the last field was used */
-    float strapdown[4];      /**< body -> I (w, x, y, z) */
-    float inclination[4];    /**< I -> level (w, x, y, 0) */
-    float heading[2];        /**< level -> magnetic NWU: the turn about Up (w, z) */
-    float accelStage[2][3];  /**< accelerometer in I, the two low-pass stages, m/s² (the second: gravity) */
-    float correction[2];     /**< the inclination as a small rotation vector in I (x, y), rad */
-    float bias[3];           /**< rad/s, body frame */
-    float biasVariance;      /**< (rad/s)² */
-    float accelCount;        /**< corrections so far (start-up gains fall as 1/n) */
-    float magCount;          /**< fields used since the heading (re)started */
-    float headingTime;       /**< s of fields used since then */
-    float fieldSmooth[2];    /**< µT, the field's horizontal and vertical parts (level frame), smoothed for judging it */
-    float smoothCount;       /**< fields smoothed so far */
-    float reference[2];      /**< µT, the field taken as undisturbed, the same parts */
-    float candidate[2];      /**< µT, mean of the field since it became steady */
-    float candidateCount;    /**< fields in the candidate's mean */
-    float steadyTime;        /**< s the field has stayed with the candidate */
-    float steadyTurn;        /**< rad the body has turned meanwhile */
-    float rateSquare;        /**< (rad/s)², the block's mean rate squared, low-passed over 0.25 s */
     bool initialised;
     bool fieldSeen;
     bool fieldProven;
     bool magDisturbed;
+    float inclination[4];   /**< I -> level (w, x, y, 0) */
+    float heading[2];       /**< level -> magnetic NWU: the turn about Up (w, z) */
+    float accelStage[2][3]; /**< accelerometer in I, the two low-pass stages, m/s² (the second: gravity) */
+    float correction[2];    /**< the inclination as a small rotation vector in I (x, y), rad */
+    float biasVariance;     /**< (rad/s)² */
+    float accelCount;       /**< corrections so far (start-up gains fall as 1/n) */
+    float magCount;         /**< fields used since the heading (re)started */
+    float headingTime;      /**< s of fields used since then */
+    float fieldSmooth[2];   /**< µT, the field's horizontal and vertical parts (level frame), smoothed for judging it */
+    float smoothCount;      /**< fields smoothed so far */
+    float reference[2];     /**< µT, the field taken as undisturbed, the same parts */
+    float candidate[2];     /**< µT, mean of the field since it became steady */
+    float candidateCount;   /**< fields in the candidate's mean */
+    float steadyTime;       /**< s the field has stayed with the candidate */
+    float steadyTurn;       /**< rad the body has turned meanwhile */
+    float rateSquare;       /**< (rad/s)², the block's mean rate squared, low-passed over 0.25 s */
+    LabanFilterCoefficients coefficients;
+    LabanStillness rest;
+    LabanFilterSettings settings;
 } LabanFilter;
 
 /** Initialises (or resets) the estimator with settings (NULL: the defaults). */

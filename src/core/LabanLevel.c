@@ -5,6 +5,7 @@
 #include "LabanLevel.h"
 
 #include "LabanAngle.h"
+#include "LabanVector.h"
 
 bool LabanLevelUprightTo(float *const q, const float *const v, float *const correction) {
     const float norm = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -40,13 +41,20 @@ LabanQuaternion LabanLevelUpright(const LabanVector3 v, LabanVector3 *const corr
     return result;
 }
 
+void LabanLevelTurnProduct(float *const out, const float *const turn, const float *const q, const size_t n) {
+    /* -(z·q) added is z·q taken away: the same rounding. */
+    for (size_t i = 0; i < n; i++) {
+        out[i] = turn[0] * q[i] + (2 * i < n ? -turn[1] : turn[1]) * q[n - 1 - i];
+    }
+}
+
 LabanQuaternion LabanLevelTurnAboutUp(const LabanQuaternion turn, const LabanQuaternion q) {
-    LabanQuaternion r;
-    r.w = turn.w * q.w - turn.z * q.z;
-    r.x = turn.w * q.x - turn.z * q.y;
-    r.y = turn.w * q.y + turn.z * q.x;
-    r.z = turn.w * q.z + turn.z * q.w;
-    return r;
+    const float t[2] = {turn.w, turn.z};
+    const float v[4] = {q.w, q.x, q.y, q.z};
+    float r[4];
+    LabanLevelTurnProduct(r, t, v, 4);
+    const LabanQuaternion result = {r[0], r[1], r[2], r[3]};
+    return result;
 }
 
 void LabanLevelTurnTo(float *const turn, const float angle) {
@@ -62,11 +70,11 @@ LabanQuaternion LabanLevelTurn(const float angle) {
 }
 
 void LabanLevelCompose(float *const out, const float *const a, const float *const b) {
-    const float w = a[0] * b[0] - a[1] * b[1];
-    const float z = a[0] * b[1] + a[1] * b[0];
-    const float scale = 1.5f - 0.5f * (w * w + z * z);
-    out[0] = w * scale;
-    out[1] = z * scale;
+    float product[2];
+    LabanLevelTurnProduct(product, a, b, 2);
+    const float scale = 1.5f - 0.5f * LabanVectorDot(product, product, 2);
+    out[0] = product[0] * scale;
+    out[1] = product[1] * scale;
 }
 
 float LabanLevelAtan2(const float y, const float x) { return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE; }

@@ -10,6 +10,8 @@
 #ifndef LABAN_LEVEL_H
 #define LABAN_LEVEL_H
 
+#include <stddef.h>
+
 #include "LabanMath.h"
 
 #ifdef __cplusplus
@@ -27,6 +29,14 @@ bool LabanLevelUprightTo(float *q, const float *v, float *correction);
 
 /** LabanLevelUprightTo for structs (`correction` nullable, its z set to 0). */
 LabanQuaternion LabanLevelUpright(LabanVector3 v, LabanVector3 *correction);
+
+/**
+ * turn ⊗ q for a turn about Up, turn = (w, z) = (cos(a/2), sin(a/2)), into out (may not
+ * alias q): q a quaternion (n = 4: w, x, y, z) or another turn about Up (n = 2: w, z).
+ * out[i] = w·q[i] ∓ z·q[n-1-i], - in the first half; for n = 2 also the complex product
+ * (w + i z)(q[0] + i q[1]), a 2-vector turned by an angle with that cosine and sine.
+ */
+void LabanLevelTurnProduct(float *out, const float *turn, const float *q, size_t n);
 
 /** turn ⊗ q for a turn about Up, turn = (cos(a/2), 0, 0, sin(a/2)): 8 products. */
 LabanQuaternion LabanLevelTurnAboutUp(LabanQuaternion turn, LabanQuaternion q);

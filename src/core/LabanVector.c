@@ -18,6 +18,12 @@ void LabanVectorAdd(float *const y, const float *const x, const size_t n) {
     }
 }
 
+void LabanVectorScale(float *const out, const float a, const float *const x, const size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        out[i] = 0.0f + a * x[i];
+    }
+}
+
 void LabanVectorAxpy(float *const y, const float a, const float *const x, const size_t n) {
     for (size_t i = 0; i < n; i++) {
         y[i] += a * x[i];

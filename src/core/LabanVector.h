@@ -26,6 +26,12 @@ void LabanVectorClear(float *x, size_t n);
 /** y[i] += x[i] for i < n. */
 void LabanVectorAdd(float *y, const float *x, size_t n);
 
+/**
+ * out[i] = a·x[i] for i < n, summed into zeros: as LabanVectorClear then LabanVectorAxpy,
+ * so a product of -0 gives +0 (out may be x).
+ */
+void LabanVectorScale(float *out, float a, const float *x, size_t n);
+
 /** y[i] += a·x[i] for i < n (y may be x). */
 void LabanVectorAxpy(float *y, float a, const float *x, size_t n);
 
