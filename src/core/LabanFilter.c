@@ -45,7 +45,7 @@ LABAN_NOINLINE static float RadiansSquared(const float degrees) { return Square(
 
 /* One Newton step for 1/|x|, x·(3 - |x|²)/2: unit length for an x within about 1e-3 of it. */
 static void UnitStep(float *const x, const size_t n) {
-    const float scale = 1.5f - 0.5f * LabanVectorDot(x, x, n);
+    const float scale = 1.5f - 0.5f * LabanVectorSquares(x, n);
     for (size_t i = 0; i < n; i++) {
         x[i] *= scale;
     }
@@ -153,7 +153,7 @@ static bool Near(const LabanFilter *const filter, const float *const field, cons
     float difference[2];
     LabanVectorSubtract(difference, field, reference, 2);
     const float tolerance2 = filter->coefficients.tolerance2;
-    return LabanVectorDot(difference, difference, 2) <= tolerance2 * LabanVectorDot(reference, reference, 2);
+    return LabanVectorSquares(difference, 2) <= tolerance2 * LabanVectorSquares(reference, 2);
 }
 
 /* Follows the field's candidate for a new reference: the running mean of the field
@@ -226,7 +226,7 @@ LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float
     const float turn[2] = {h[0] * h[0] - h[1] * h[1], 2.0f * h[0] * h[1]};
     float horizontal[2]; /* north, west */
     LabanLevelTurnProduct(horizontal, turn, level, 2);
-    const float horizontal2 = LabanVectorDot(horizontal, horizontal, 2);
+    const float horizontal2 = LabanVectorSquares(horizontal, 2);
     const float norm2 = horizontal2 + level[2] * level[2];
     if (!(horizontal2 > 1e-6f * norm2) || !isfinite(norm2)) {
         return;
@@ -254,7 +254,7 @@ LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float
         const float *const q = filter->inclination;
         drift[0] = -2.0f * q[0] * q[2] * change;
         drift[1] = 2.0f * q[0] * q[1] * change;
-        drift[2] = (1.0f - 2.0f * LabanVectorDot(&q[1], &q[1], 2)) * change;
+        drift[2] = (1.0f - 2.0f * LabanVectorSquares(&q[1], 2)) * change;
     }
 }
 
@@ -291,20 +291,20 @@ LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
         /* Σ φ_k × a_k = Φ × Σ a_k - Σ Φ_k × a_k: the exact first-order turn of each sample. */
         float mean[3];
         float first[3];
-        LabanVectorScale(mean, inverse, block->accelSum, 3);
-        LabanVectorCross(first, filter->sums.open.angle, block->accelSum);
+        LabanVectorScale(mean, inverse, block->sum[LABAN_STILLNESS_ACCELEROMETER], 3);
+        LabanVectorCross(first, filter->sums.open.angle, block->sum[LABAN_STILLNESS_ACCELEROMETER]);
         LabanVectorAxpy(first, -1.0f, filter->sums.open.accelMoment, 3);
         LabanVectorAxpy(mean, -inverse, first, 3);
         LabanVectorRotate(accel, filter->strapdown, mean, false);
     }
     float *const gyro = filter->sums.closed.gyro;
-    LabanVectorScale(gyro, inverse, block->gyroSum, 3);
+    LabanVectorScale(gyro, inverse, block->sum[LABAN_STILLNESS_GYROSCOPE], 3);
     LabanVectorSubtract(rate, gyro, filter->bias, 3);
-    const float rateSquare = LabanVectorDot(rate, rate, 3);
+    const float rateSquare = LabanVectorSquares(rate, 3);
     LabanVectorBlend(&filter->rateSquare, &rateSquare, Minimum(dt * (1.0f / RATE_TIME_CONSTANT), 1.0f), 1);
     float push[3];
     LabanVectorSubtract(push, accel, filter->accelStage[1], 3);
-    half->push2 = LabanVectorDot(push, push, 3);
+    half->push2 = LabanVectorSquares(push, 3);
     CorrectInclination(filter, accel, dt, half->accelDrift);
 
     LABAN_STAGE(LABAN_STAGE_REST);
@@ -356,7 +356,7 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
     /* One Newton step for 1/|q| keeps the strapdown a unit quaternion (each step grows
      * it by θ²/8); a full normalisation if it ever strays. */
     float *const q = filter->strapdown;
-    const float norm2 = LabanVectorDot(q, q, 4);
+    const float norm2 = LabanVectorSquares(q, 4);
     if (LabanAbsolute(norm2 - 1.0f) < 0.01f) {
         UnitStep(q, 4);
     } else {
@@ -418,7 +418,7 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
         field[1] = magnetometer->y;
         field[2] = magnetometer->z;
     }
-    const bool hasField = LabanVectorIsFinite(field, 3) && LabanVectorDot(field, field, 3) > 0.0f;
+    const bool hasField = LabanVectorIsFinite(field, 3) && LabanVectorSquares(field, 3) > 0.0f;
     if (filter->half.pending) {
         FinishBlock(filter);
     }
@@ -478,7 +478,7 @@ LabanFilterDiagnostics LabanFilterGetDiagnostics(const LabanFilter *const filter
     diagnostics.still = LabanStillnessIsStill(&filter->rest);
     diagnostics.magDisturbed = filter->magDisturbed;
     diagnostics.fieldProven = filter->fieldProven;
-    diagnostics.magNormReference = sqrtf(LabanVectorDot(filter->reference, filter->reference, 2));
+    diagnostics.magNormReference = sqrtf(LabanVectorSquares(filter->reference, 2));
     diagnostics.magDipReference = LabanDegreesFromRadians(LabanLevelAtan2(-filter->reference[1], filter->reference[0]));
     diagnostics.bias = LabanVector3Make(filter->bias[0], filter->bias[1], filter->bias[2]);
     diagnostics.biasUncertainty = LabanDegreesFromRadians(sqrtf(filter->biasVariance));

@@ -8,7 +8,7 @@
 #include "LabanVector.h"
 
 bool LabanLevelUprightTo(float *const q, const float *const v, float *const correction) {
-    const float norm = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const float norm = sqrtf(LabanVectorSquares(v, 3));
     const float sum = norm + v[2];
     q[1] = 0.0f;
     q[2] = 0.0f;
@@ -72,7 +72,7 @@ LabanQuaternion LabanLevelTurn(const float angle) {
 void LabanLevelCompose(float *const out, const float *const a, const float *const b) {
     float product[2];
     LabanLevelTurnProduct(product, a, b, 2);
-    const float scale = 1.5f - 0.5f * LabanVectorDot(product, product, 2);
+    const float scale = 1.5f - 0.5f * LabanVectorSquares(product, 2);
     out[0] = product[0] * scale;
     out[1] = product[1] * scale;
 }

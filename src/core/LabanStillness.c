@@ -9,20 +9,23 @@
 
 #include <string.h>
 
+#include "LabanConfig.h"
 #include "LabanVector.h"
 
 const LabanStillnessSettings LabanStillnessDefaultSettings = LABAN_STILLNESS_DEFAULTS;
 
 static float Square(const float x) { return x * x; }
 
+LABAN_NOINLINE static float RadiansSquared(const float degrees) { return Square(LabanRadiansFromDegrees(degrees)); }
+
 void LabanStillnessSetSettings(LabanStillness *const detector, const LabanStillnessSettings *const settings) {
     LabanStillnessCoefficients *const c = &detector->coefficients;
-    c->gyroThreshold2 = Square(LabanRadiansFromDegrees(settings->gyroThreshold));
-    c->accelThreshold2 = Square(settings->accelThreshold);
-    c->tilt2 = Square(LabanRadiansFromDegrees(settings->maximumTilt));
+    c->threshold2[LABAN_STILLNESS_GYROSCOPE] = RadiansSquared(settings->gyroThreshold);
+    c->threshold2[LABAN_STILLNESS_ACCELEROMETER] = Square(settings->accelThreshold);
+    c->tilt2 = RadiansSquared(settings->maximumTilt);
     c->meanRate = settings->timeConstant > 0.0f ? 1.0f / settings->timeConstant : (float)INFINITY;
     c->minimumDuration = settings->minimumDuration;
-    c->rateChange2 = Square(LabanRadiansFromDegrees(settings->maximumRateChange));
+    c->rateChange2 = RadiansSquared(settings->maximumRateChange);
 }
 
 void LabanStillnessInitialise(LabanStillness *const detector, const LabanStillnessSettings *const settings) {
@@ -35,16 +38,11 @@ void LabanStillnessBlockClear(LabanStillnessBlock *const block) { memset(block, 
 
 void LabanStillnessAccumulate(LabanStillnessBlock *const block, const float *const gyroscope,
                               const float *const accelerometer, const float dt) {
-    /* Written out, not in loops: the laban filter calls it every sample. */
-    block->gyroSum[0] += gyroscope[0];
-    block->gyroSum[1] += gyroscope[1];
-    block->gyroSum[2] += gyroscope[2];
-    block->accelSum[0] += accelerometer[0];
-    block->accelSum[1] += accelerometer[1];
-    block->accelSum[2] += accelerometer[2];
-    block->gyroSquares += gyroscope[0] * gyroscope[0] + gyroscope[1] * gyroscope[1] + gyroscope[2] * gyroscope[2];
-    block->accelSquares +=
-        accelerometer[0] * accelerometer[0] + accelerometer[1] * accelerometer[1] + accelerometer[2] * accelerometer[2];
+    const float *const reading[2] = {gyroscope, accelerometer};
+    for (size_t sensor = 0; sensor < 2; sensor++) {
+        LabanVectorAdd(block->sum[sensor], reading[sensor], 3);
+        block->squares[sensor] += LabanVectorSquares(reading[sensor], 3);
+    }
     block->duration += dt;
     block->count += 1.0f;
 }
@@ -54,62 +52,67 @@ void LabanStillnessAccumulate(LabanStillnessBlock *const block, const float *con
 static bool WithinAngle(const float *const a, const float *const b, const float limit2) {
     float cross[3];
     LabanVectorCross(cross, a, b);
-    const float scale = LabanVectorDot(a, a, 3) * LabanVectorDot(b, b, 3);
-    return LabanVectorDot(cross, cross, 3) < limit2 * scale && LabanVectorDot(a, b, 3) > 0.0f;
+    const float scale = LabanVectorSquares(a, 3) * LabanVectorSquares(b, 3);
+    return LabanVectorSquares(cross, 3) < limit2 * scale && LabanVectorDot(a, b, 3) > 0.0f;
 }
 
 /* Mean squared deviation of a block's samples from `mean`: Σ|x|²/n + mean·(mean - 2 x̄);
  * then the mean moves towards the block's by alpha. */
 static float DeviationThenFollow(float *const mean, const float *const sum, const float squares,
                                  const float inverseCount, const float alpha) {
-    float step[3]; /* mean - 2 x̄ */
+    float step[3]; /* mean - 2 x̄, then x̄ */
     memcpy(step, mean, sizeof step);
     LabanVectorAxpy(step, -2.0f * inverseCount, sum, 3);
     const float deviation = squares * inverseCount + LabanVectorDot(mean, step, 3);
-    float blockMean[3] = {0.0f, 0.0f, 0.0f};
-    LabanVectorAxpy(blockMean, inverseCount, sum, 3);
-    LabanVectorBlend(mean, blockMean, alpha, 3);
+    LabanVectorScale(step, inverseCount, sum, 3);
+    LabanVectorBlend(mean, step, alpha, 3);
     return deviation;
 }
 
 bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStillnessBlock *const block) {
-    const bool finite = LabanVectorIsFinite(block->gyroSum, 3) && LabanVectorIsFinite(block->accelSum, 3) &&
-                        isfinite(block->gyroSquares) && isfinite(block->accelSquares) && isfinite(block->duration);
+    bool finite = isfinite(block->duration);
+    for (size_t sensor = 0; sensor < 2; sensor++) {
+        finite = finite && LabanVectorIsFinite(block->sum[sensor], 3) && isfinite(block->squares[sensor]);
+    }
     if (!finite || !(block->count > 0.0f) || block->duration < 0.0f) {
         detector->quietTime = 0.0f;
         return false;
     }
     const LabanStillnessCoefficients *const c = &detector->coefficients;
     const float inverseCount = 1.0f / block->count;
+    const float dt = block->duration;
+    float alpha = 1.0f; /* the first block: the means start as its own */
+    if (detector->initialised) {
+        detector->sinceField += dt;
+        /* dt/τ, but 1/n over the first blocks: the means start as plain averages, so that
+         * the first block's noise does not linger in them. */
+        const float steady = dt * c->meanRate < 1.0f ? dt * c->meanRate : 1.0f;
+        const float average = 1.0f / (detector->blocks + 1.0f);
+        alpha = average > steady ? average : steady;
+        if (average > steady) {
+            detector->blocks += 1.0f;
+        }
+    }
+    bool quiet = true;
+    for (size_t sensor = 0; sensor < 2; sensor++) {
+        const float deviation = DeviationThenFollow(detector->mean[sensor], block->sum[sensor],
+                                                    block->squares[sensor], inverseCount, alpha);
+        quiet = quiet && deviation < c->threshold2[sensor];
+    }
     if (!detector->initialised) {
-        (void)DeviationThenFollow(detector->gyroMean, block->gyroSum, block->gyroSquares, inverseCount, 1.0f);
-        (void)DeviationThenFollow(detector->accelMean, block->accelSum, block->accelSquares, inverseCount, 1.0f);
         detector->initialised = true;
         detector->blocks = 1.0f;
         detector->quietTime = 0.0f;
         return false;
     }
-    const float dt = block->duration;
-    detector->sinceField += dt;
-    /* dt/τ, but 1/n over the first blocks: the means start as plain averages, so that
-     * the first block's noise does not linger in them. */
-    const float steady = dt * c->meanRate < 1.0f ? dt * c->meanRate : 1.0f;
-    const float average = 1.0f / (detector->blocks + 1.0f);
-    const float alpha = average > steady ? average : steady;
-    if (average > steady) {
-        detector->blocks += 1.0f;
-    }
-    const float gyroDeviation =
-        DeviationThenFollow(detector->gyroMean, block->gyroSum, block->gyroSquares, inverseCount, alpha);
-    const float accelDeviation =
-        DeviationThenFollow(detector->accelMean, block->accelSum, block->accelSquares, inverseCount, alpha);
-    bool quiet = gyroDeviation < c->gyroThreshold2 && accelDeviation < c->accelThreshold2;
+    const float *const accelMean = detector->mean[LABAN_STILLNESS_ACCELEROMETER];
+    const float *const gyroMean = detector->mean[LABAN_STILLNESS_GYROSCOPE];
     if (quiet) {
         if (detector->quietTime <= 0.0f) {
-            memcpy(detector->accelAnchor, detector->accelMean, sizeof detector->accelAnchor);
+            memcpy(detector->accelAnchor, accelMean, sizeof detector->accelAnchor);
             detector->fieldAnchored = false;
         } else {
-            quiet = WithinAngle(detector->accelMean, detector->accelAnchor, c->tilt2);
+            quiet = WithinAngle(accelMean, detector->accelAnchor, c->tilt2);
         }
     }
     const bool wasQuietLongEnough = detector->quietTime >= c->minimumDuration;
@@ -117,12 +120,12 @@ bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStilln
         /* Still: the gyroscope's mean, settled by now (5 τ after it came within
          * gyroThreshold), must stay where it was when the rest began. */
         float change[3];
-        LabanVectorSubtract(change, detector->gyroMean, detector->gyroAnchor, 3);
-        quiet = LabanVectorDot(change, change, 3) < c->rateChange2;
+        LabanVectorSubtract(change, gyroMean, detector->gyroAnchor, 3);
+        quiet = LabanVectorSquares(change, 3) < c->rateChange2;
     }
     detector->quietTime = quiet ? detector->quietTime + dt : 0.0f;
     if (!wasQuietLongEnough && detector->quietTime >= c->minimumDuration) {
-        memcpy(detector->gyroAnchor, detector->gyroMean, sizeof detector->gyroAnchor);
+        memcpy(detector->gyroAnchor, gyroMean, sizeof detector->gyroAnchor);
     }
     return LabanStillnessIsStill(detector);
 }
@@ -142,7 +145,7 @@ bool LabanStillnessUpdate(LabanStillness *const detector, const LabanVector3 gyr
 }
 
 void LabanStillnessUpdateField(LabanStillness *const detector, const float *const magnetometer) {
-    if (!LabanVectorIsFinite(magnetometer, 3) || !(LabanVectorDot(magnetometer, magnetometer, 3) > 0.0f)) {
+    if (!LabanVectorIsFinite(magnetometer, 3) || !(LabanVectorSquares(magnetometer, 3) > 0.0f)) {
         return;
     }
     const float dt = detector->sinceField;
@@ -162,9 +165,9 @@ void LabanStillnessUpdateField(LabanStillness *const detector, const float *cons
         return; /* the mean has not yet settled (into the quiet period, or at all) */
     }
     /* The field's part perpendicular to the mean gravity, scaled by |gravity|² (no division). */
-    const float *const up = detector->accelMean;
-    float horizontal[3] = {0.0f, 0.0f, 0.0f};
-    LabanVectorAxpy(horizontal, LabanVectorDot(up, up, 3), detector->fieldMean, 3);
+    const float *const up = detector->mean[LABAN_STILLNESS_ACCELEROMETER];
+    float horizontal[3];
+    LabanVectorScale(horizontal, LabanVectorSquares(up, 3), detector->fieldMean, 3);
     LabanVectorAxpy(horizontal, -LabanVectorDot(detector->fieldMean, up, 3), up, 3);
     if (!detector->fieldAnchored) {
         memcpy(detector->fieldAnchor, horizontal, sizeof detector->fieldAnchor);
@@ -186,7 +189,8 @@ bool LabanStillnessIsStill(const LabanStillness *const detector) {
 }
 
 LabanVector3 LabanStillnessGetGyroMean(const LabanStillness *const detector) {
-    return LabanVector3Make(detector->gyroMean[0], detector->gyroMean[1], detector->gyroMean[2]);
+    const float *const mean = detector->mean[LABAN_STILLNESS_GYROSCOPE];
+    return LabanVector3Make(mean[0], mean[1], mean[2]);
 }
 
 size_t LabanStillnessRun(LabanStillness *const detector, const float *const gyroscope,

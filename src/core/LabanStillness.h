@@ -79,23 +79,24 @@ typedef struct {
 /** Documented defaults (see each field). */
 extern const LabanStillnessSettings LabanStillnessDefaultSettings;
 
+/** The two sensors a block and the detector keep apart, as indices into their arrays. */
+#define LABAN_STILLNESS_GYROSCOPE 0
+#define LABAN_STILLNESS_ACCELEROMETER 1
+
 /**
  * Sums over a block of samples (LabanStillnessAccumulate adds one): what the
  * detector needs of them. Start a block with LabanStillnessBlockClear.
  */
 typedef struct {
-    float gyroSum[3];   /**< Σ gyroscope, rad/s */
-    float accelSum[3];  /**< Σ accelerometer, m/s² */
-    float gyroSquares;  /**< Σ |gyroscope|², (rad/s)² */
-    float accelSquares; /**< Σ |accelerometer|², (m/s²)² */
-    float duration;     /**< Σ dt, s */
-    float count;        /**< samples in the block */
+    float sum[2][3];  /**< Σ reading per sensor (LABAN_STILLNESS_GYROSCOPE: rad/s, ..._ACCELEROMETER: m/s²) */
+    float squares[2]; /**< Σ |reading|² per sensor, (rad/s)² and (m/s²)² */
+    float duration;   /**< Σ dt, s */
+    float count;      /**< samples in the block */
 } LabanStillnessBlock;
 
 /** Coefficients derived from the settings (internal units: rad, rad/s, squares). */
 typedef struct {
-    float gyroThreshold2;  /**< (rad/s)² */
-    float accelThreshold2; /**< (m/s²)² */
+    float threshold2[2];   /**< per sensor: gyroThreshold², (rad/s)²; accelThreshold², (m/s²)² */
     float tilt2;           /**< maximumTilt², rad² */
     float meanRate;        /**< 1 / timeConstant, 1/s */
     float minimumDuration; /**< s */
@@ -105,8 +106,7 @@ typedef struct {
 /** Detector state: plain data, copied to save and restore. Read it through the functions below. */
 typedef struct {
     LabanStillnessCoefficients coefficients;
-    float gyroMean[3];    /**< rad/s; the gyro bias estimate while still */
-    float accelMean[3];   /**< m/s² */
+    float mean[2][3];     /**< moving mean per sensor: gyroscope rad/s (the gyro bias estimate while still), accelerometer m/s² */
     float accelAnchor[3]; /**< accelerometer mean when the quiet period began, m/s² */
     float gyroAnchor[3];  /**< gyroscope mean when the sensor became still, rad/s */
     float fieldMean[3];   /**< magnetometer mean, µT */

@@ -50,6 +50,14 @@ float LabanVectorDot(const float *const a, const float *const b, const size_t n)
     return sum;
 }
 
+float LabanVectorSquares(const float *const x, const size_t n) {
+    float sum = x[0] * x[0];
+    for (size_t i = 1; i < n; i++) {
+        sum += x[i] * x[i];
+    }
+    return sum;
+}
+
 void LabanVectorCross(float *const out, const float *const a, const float *const b) {
     /* out[i] = a[i+1] b[i+2] - a[i+2] b[i+1], indices mod 3. */
     for (size_t i = 0; i < 3; i++) {

@@ -44,6 +44,12 @@ void LabanVectorSubtract(float *out, const float *a, const float *b, size_t n);
 /** Σ a[i]·b[i] for i < n. */
 float LabanVectorDot(const float *a, const float *b, size_t n);
 
+/**
+ * Σ x[i]² for i < n, n >= 1, summed from the first square: the same bits as
+ * LabanVectorDot(x, x, n) (a square is never -0), one addition fewer.
+ */
+float LabanVectorSquares(const float *x, size_t n);
+
 /** out = a × b, 3-vectors (out may not alias a or b). */
 void LabanVectorCross(float *out, const float *a, const float *b);
 
