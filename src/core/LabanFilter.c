@@ -33,8 +33,6 @@ const LabanFilterSettings LabanFilterDefaultSettings = LABAN_FILTER_DEFAULTS;
 /** The gyroscope's noise per sample, rad/s (0.1 °/s: the MPU6050 at its 188 Hz bandwidth). */
 #define REST_GYRO_NOISE (0.1f * LABAN_RADIANS_PER_DEGREE)
 
-static float Reciprocal(const float x) { return x > 0.0f ? 1.0f / x : (float)INFINITY; }
-
 static float Clamp(const float x, const float limit) { return x > limit ? limit : (x < -limit ? -limit : x); }
 
 static float Minimum(const float a, const float b) { return a < b ? a : b; }
@@ -55,17 +53,17 @@ void LabanFilterSetSettings(LabanFilter *const filter, const LabanFilterSettings
     const LabanFilterSettings *const s = settings != NULL ? settings : &LabanFilterDefaultSettings;
     LabanFilterCoefficients *const c = &filter->coefficients;
     filter->settings = *s;
-    c->accelStageRate = 2.0f * Reciprocal(s->accelTimeConstant);
-    c->magRate = Reciprocal(s->magTimeConstant);
-    c->restMagRate = Reciprocal(s->restMagTimeConstant);
+    c->accelStageRate = 2.0f * LabanLevelRate(s->accelTimeConstant);
+    c->magRate = LabanLevelRate(s->magTimeConstant);
+    c->restMagRate = LabanLevelRate(s->restMagTimeConstant);
     c->headingLimit = LabanRadiansFromDegrees(s->headingErrorLimit);
     c->tolerance2 = Square(0.01f * s->magTolerance);
     c->biasVariance0 = RadiansSquared(s->biasUncertainty);
     c->biasWalk2 = RadiansSquared(s->biasInstability);
     c->biasNoise2 = RadiansSquared(s->biasMeasurementNoise);
     c->biasLimit = LabanRadiansFromDegrees(s->biasInnovationLimit);
-    c->inversePush2 = Reciprocal(Square(s->biasPushScale));
-    c->restBiasRate = Reciprocal(s->restBiasTimeConstant);
+    c->inversePush2 = LabanLevelRate(Square(s->biasPushScale));
+    c->restBiasRate = LabanLevelRate(s->restBiasTimeConstant);
     LabanLevelTurnTo(c->declinationTurn, -LabanRadiansFromDegrees(s->declination));
     LabanStillnessSetSettings(&filter->rest, &s->rest);
 }
@@ -88,13 +86,13 @@ void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings 
  * lag Σ m_k with `lag` the mean lag; the second order, ω × (ω × lag m)·lag/2, leaves a
  * direction error of φ³/6 (1e-4 rad at 200°/s over 40 ms). */
 LABAN_NOINLINE static void FieldIntoInertial(LabanFilter *const filter, float *const out, const float *const rate) {
-    const float inverse = 1.0f / filter->fieldCount;
-    const float lag = filter->block.duration - filter->fieldTimes * inverse;
-    float *const mean = filter->sums.closed.field;
+    const float inverse = 1.0f / filter->block.fieldCount;
+    const float lag = filter->block.samples.duration - filter->block.fieldTimes * inverse;
+    float *const mean = filter->block.sums.closed.field;
     float moment[3];
     float first[3];
     float second[3];
-    LabanVectorScale(moment, lag, filter->fieldSum, 3);
+    LabanVectorScale(moment, lag, filter->block.fieldSum, 3);
     LabanVectorScale(moment, inverse, moment, 3);
     LabanVectorCross(first, rate, moment);
     LabanVectorCross(second, rate, first);
@@ -128,7 +126,7 @@ LABAN_NOINLINE static void CorrectInclination(LabanFilter *const filter, const f
     /* drift: float[2], the change's (x, y); its z is 0. At start-up the blocks are
      * averaged by their samples (a block of n weighs n), as single readings would be. */
     const float rate = filter->coefficients.accelStageRate;
-    const float samples = filter->block.count;
+    const float samples = filter->block.samples.count;
     float *const first = filter->accelStage[0];
     float *const second = filter->accelStage[1];
     bool startUp;
@@ -188,24 +186,28 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
     /* The first readings form the reference. */
     const bool forming = !filter->fieldProven && filter->headingTime < HEADING_WARM_UP;
     const bool matches = forming || Near(filter, filter->fieldSmooth, filter->reference);
-    FollowCandidate(filter, !matches || !filter->fieldProven, dt);
-    const bool turned = filter->steadyTurn >= LabanRadiansFromDegrees(filter->settings.fieldProofTurn);
+    /* A disturbed field, or any before a reference is proven, is a candidate: steady for
+     * long enough (firstFieldTime before the first proof, newFieldTime after) while the
+     * body turned, it is the Earth's, here. */
+    const bool candidate = !matches || !filter->fieldProven;
+    FollowCandidate(filter, candidate, dt);
+    const bool proof =
+        candidate &&
+        filter->steadyTime >= (filter->fieldProven ? filter->settings.newFieldTime : filter->settings.firstFieldTime) &&
+        filter->steadyTurn >= LabanRadiansFromDegrees(filter->settings.fieldProofTurn);
     if (!matches) {
-        filter->magDisturbed = true;
-        const float needed = filter->fieldProven ? filter->settings.newFieldTime : filter->settings.firstFieldTime;
-        if (!(filter->steadyTime >= needed && turned)) {
+        if (!proof) {
+            filter->magDisturbed = true;
             return false;
         }
-        /* A new field, steady while the body turned: the Earth's, here. */
+        /* A new field: the reference, and the heading starts again. */
         memcpy(filter->reference, filter->candidate, sizeof filter->reference);
-        filter->fieldProven = true;
         filter->magCount = 0.0f;
         filter->headingTime = 0.0f;
         filter->steadyTime = 0.0f;
         filter->steadyTurn = 0.0f;
-    } else if (!filter->fieldProven && filter->steadyTime >= filter->settings.firstFieldTime && turned) {
-        filter->fieldProven = true;
     }
+    filter->fieldProven = filter->fieldProven || proof;
     filter->magDisturbed = false;
     LabanVectorBlend(filter->reference, field, LabanLevelGain(dt, 1.0f / REFERENCE_TIME_CONSTANT, filter->magCount, NULL),
                      2);
@@ -240,7 +242,7 @@ LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float
     const float error =
         LabanLevelHeadingError(horizontal[0], horizontal[1], warm ? c->headingLimit : (float)INFINITY);
     bool startUp;
-    const float fields = filter->fieldCount;
+    const float fields = filter->block.fieldCount;
     const float gain = LabanLevelGain(dt, still ? c->restMagRate : c->magRate, filter->magCount / fields, &startUp);
     const float change = -gain * error;
     float step[2];
@@ -282,7 +284,7 @@ LABAN_NOINLINE static void LearnBias(LabanFilter *const filter, const float *con
 LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
     LabanFilterHalf *const half = &filter->half;
-    const LabanStillnessBlock *const block = &filter->block;
+    const LabanStillnessBlock *const block = &filter->block.samples;
     const float dt = block->duration;
     const float inverse = 1.0f / block->count;
     float rate[3];
@@ -292,16 +294,16 @@ LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
         float mean[3];
         float first[3];
         LabanVectorScale(mean, inverse, block->sum[LABAN_STILLNESS_ACCELEROMETER], 3);
-        LabanVectorCross(first, filter->sums.open.angle, block->sum[LABAN_STILLNESS_ACCELEROMETER]);
-        LabanVectorAxpy(first, -1.0f, filter->sums.open.accelMoment, 3);
+        LabanVectorCross(first, filter->block.sums.open.angle, block->sum[LABAN_STILLNESS_ACCELEROMETER]);
+        LabanVectorAxpy(first, -1.0f, filter->block.sums.open.accelMoment, 3);
         LabanVectorAxpy(mean, -inverse, first, 3);
         LabanVectorRotate(accel, filter->strapdown, mean, false);
     }
-    float *const gyro = filter->sums.closed.gyro;
+    float *const gyro = filter->block.sums.closed.gyro;
     LabanVectorScale(gyro, inverse, block->sum[LABAN_STILLNESS_GYROSCOPE], 3);
     LabanVectorSubtract(rate, gyro, filter->bias, 3);
     const float rateSquare = LabanVectorSquares(rate, 3);
-    LabanVectorBlend(&filter->rateSquare, &rateSquare, Minimum(dt * (1.0f / RATE_TIME_CONSTANT), 1.0f), 1);
+    LabanVectorBlend(&filter->rateSquare, &rateSquare, LabanLevelSteadyGain(dt, 1.0f / RATE_TIME_CONSTANT), 1);
     float push[3];
     LabanVectorSubtract(push, accel, filter->accelStage[1], 3);
     half->push2 = LabanVectorSquares(push, 3);
@@ -309,9 +311,9 @@ LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
 
     LABAN_STAGE(LABAN_STAGE_REST);
     (void)LabanStillnessUpdateBlock(&filter->rest, block);
-    if (filter->fieldCount > 0.0f) {
-        LabanVectorScale(filter->sums.closed.field, 1.0f / filter->fieldCount, filter->fieldSum, 3);
-        LabanStillnessUpdateField(&filter->rest, filter->sums.closed.field);
+    if (filter->block.fieldCount > 0.0f) {
+        LabanVectorScale(filter->block.sums.closed.field, 1.0f / filter->block.fieldCount, filter->block.fieldSum, 3);
+        LabanStillnessUpdateField(&filter->rest, filter->block.sums.closed.field);
     }
     half->still = LabanStillnessIsStill(&filter->rest);
     half->pending = true;
@@ -322,12 +324,12 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
     const LabanFilterCoefficients *const c = &filter->coefficients;
     LabanFilterHalf *const half = &filter->half;
-    const float dt = filter->block.duration;
-    const float *const gyro = filter->sums.closed.gyro;
+    const float dt = filter->block.samples.duration;
+    const float *const gyro = filter->block.sums.closed.gyro;
     float rate[3];
     float magDrift[3] = {0.0f, 0.0f, 0.0f};
     LabanVectorSubtract(rate, gyro, filter->bias, 3);
-    if (filter->fieldCount > 0.0f) {
+    if (filter->block.fieldCount > 0.0f) {
         float field[3];
         FieldIntoInertial(filter, field, rate);
         CorrectHeading(filter, field, half->still, magDrift);
@@ -336,12 +338,12 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
 
     LABAN_STAGE(LABAN_STAGE_BIAS);
     if (half->still) {
-        const float k = Minimum(dt * c->restBiasRate, 1.0f);
+        const float k = LabanLevelSteadyGain(dt, c->restBiasRate);
         LabanVectorBlend(filter->bias, gyro, k, 3);
         /* The estimate's variance as the low-pass filter carries it: the old error fades
          * as (1 - k)², the block mean's noise adds k²·σ²/n; never below the rest's floor. */
         const float floor = REST_BIAS_UNCERTAINTY * REST_BIAS_UNCERTAINTY;
-        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / filter->block.count;
+        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / filter->block.samples.count;
         const float next = (1.0f - k) * (1.0f - k) * filter->biasVariance + k * k * noise;
         filter->biasVariance = next > floor ? next : floor;
     } else if (dt > 0.0f) {
@@ -357,7 +359,8 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
      * it by θ²/8); a full normalisation if it ever strays. */
     float *const q = filter->strapdown;
     const float norm2 = LabanVectorSquares(q, 4);
-    if (LabanAbsolute(norm2 - 1.0f) < 0.01f) {
+    const float stray = fabsf(norm2 - 1.0f); /* a float: avr-libc's fabsf is fabs, a double */
+    if (stray < 0.01f) {
         UnitStep(q, 4);
     } else {
         const float scale = 1.0f / sqrtf(norm2);
@@ -365,22 +368,16 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
             q[i] *= scale;
         }
     }
-    LabanStillnessBlockClear(&filter->block);
-    LabanVectorClear(filter->sums.open.accelMoment, 3);
-    LabanVectorClear(filter->sums.open.angle, 3);
-    LabanVectorClear(filter->fieldSum, 3);
-    filter->fieldTimes = 0.0f;
-    filter->fieldCount = 0.0f;
+    memset(&filter->block, 0, sizeof filter->block);
     half->pending = false;
 }
 
 /* The strapdown step, q ⊗ (1, h) with h = (ω - b)·dt/2 (first order, renormalised
  * once a block): w' = w - v·h, v' = v + w h + v × h; and the body's turn since the
  * block began, Φ += 2h. Written out, not in loops: it runs every sample. */
-static void Integrate(LabanFilter *const filter, const float *const gyro, const float dt) {
+static void Integrate(LabanFilter *const filter, const float *const gyro, const float half) {
     float *const q = filter->strapdown;
-    float *const angle = filter->sums.open.angle;
-    const float half = 0.5f * dt;
+    float *const angle = filter->block.sums.open.angle;
     const float hx = (gyro[0] - filter->bias[0]) * half;
     const float hy = (gyro[1] - filter->bias[1]) * half;
     const float hz = (gyro[2] - filter->bias[2]) * half;
@@ -397,12 +394,12 @@ static void Integrate(LabanFilter *const filter, const float *const gyro, const 
 /* The block's sums (LabanStillnessBlock) and Σ Φ_k × a_k, for turning its mean
  * accelerometer into I exactly to first order (CloseBlock). */
 static void Accumulate(LabanFilter *const filter, const float *const gyro, const float *const accel, const float dt) {
-    const float *const angle = filter->sums.open.angle;
-    float *const moment = filter->sums.open.accelMoment;
+    const float *const angle = filter->block.sums.open.angle;
+    float *const moment = filter->block.sums.open.accelMoment;
     moment[0] += angle[1] * accel[2] - angle[2] * accel[1];
     moment[1] += angle[2] * accel[0] - angle[0] * accel[2];
     moment[2] += angle[0] * accel[1] - angle[1] * accel[0];
-    LabanStillnessAccumulate(&filter->block, gyro, accel, dt);
+    LabanStillnessAccumulate(&filter->block.samples, gyro, accel, dt);
 }
 
 void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyroscope,
@@ -423,26 +420,27 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
         FinishBlock(filter);
     }
     LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
+    const float halfDt = 0.5f * dt;
     if (!filter->initialised) {
         Start(filter, accel, hasField ? field : NULL);
         if (!filter->initialised) {
             return;
         }
     } else {
-        Integrate(filter, gyro, dt);
+        Integrate(filter, gyro, halfDt);
     }
     Accumulate(filter, gyro, accel, dt);
     filter->fieldTime += dt;
     if (hasField) {
-        LabanVectorAdd(filter->fieldSum, field, 3);
-        filter->fieldTimes += filter->block.duration;
-        filter->fieldCount += 1.0f;
+        LabanVectorAdd(filter->block.fieldSum, field, 3);
+        filter->block.fieldTimes += filter->block.samples.duration;
+        filter->block.fieldCount += 1.0f;
     }
     /* A block ends at the sample nearest correctionInterval (half a sample early, so
      * that float rounding of the summed dt never decides), and at once on the first
      * field, so that the field's reference forms from the start. */
-    if (filter->block.duration + 0.5f * dt >= filter->settings.correctionInterval ||
-        (filter->fieldCount > 0.0f && !filter->fieldSeen)) {
+    if (filter->block.samples.duration + halfDt >= filter->settings.correctionInterval ||
+        (filter->block.fieldCount > 0.0f && !filter->fieldSeen)) {
         CloseBlock(filter);
     }
     LABAN_STAGE(LABAN_STAGE_UPDATE);

@@ -174,10 +174,9 @@ typedef struct {
     bool pending;        /**< the second half is still to run (the block's sums are kept for it) */
 } LabanFilterHalf;
 
-/** Filter state: plain data, stack-allocatable, copied to save and restore. Private: use the functions. */
+/** The samples since the last correction, summed (kept until the correction's second half). */
 typedef struct {
-    float strapdown[4]; /**< body -> I (w, x, y, z) */
-    float bias[3];      /**< rad/s, body frame */
+    LabanStillnessBlock samples; /**< the gyroscope's and the accelerometer's sums, the block's time */
     union {
         struct {
             float angle[3];       /**< Φ, the body's turn since the block began (body frame), rad */
@@ -188,11 +187,17 @@ typedef struct {
             float field[3]; /**< its mean field, µT (when it has one) */
         } closed;           /**< between the block's two halves (no sample is summed then) */
     } sums;
-    float fieldSum[3];         /**< Σ field over the block, body frame, µT */
-    float fieldTimes;          /**< Σ of each field's time within the block, s */
-    float fieldCount;          /**< fields in fieldSum */
-    float fieldTime;           /**< s since the last field was used */
-    LabanStillnessBlock block; /**< the samples since the last correction (kept until its second half) */
+    float fieldSum[3]; /**< Σ field over the block, body frame, µT */
+    float fieldTimes;  /**< Σ of each field's time within the block, s */
+    float fieldCount;  /**< fields in fieldSum */
+} LabanFilterBlock;
+
+/** Filter state: plain data, stack-allocatable, copied to save and restore. Private: use the functions. */
+typedef struct {
+    float strapdown[4];     /**< body -> I (w, x, y, z) */
+    float bias[3];          /**< rad/s, body frame */
+    LabanFilterBlock block; /**< the samples since the last correction */
+    float fieldTime;        /**< s since the last field was used */
     LabanFilterHalf half;
     bool initialised;
     bool fieldSeen;

@@ -82,15 +82,20 @@ float LabanLevelAtan2(const float y, const float x) { return LabanAngleAtan2(y, 
 float LabanLevelHeadingError(const float x, const float y, const float limit) {
     /* tan(limit) (to 3e-4 below 14°): beyond it the error is the limit, no atan2 needed. */
     const float tangent = limit * (1.0f + limit * limit * (1.0f / 3.0f));
-    if (isfinite(limit) && (!(x > 0.0f) || LabanAbsolute(y) >= tangent * x)) {
+    const float magnitude = fabsf(y); /* a float: avr-libc's fabsf is fabs, a double */
+    if (isfinite(limit) && (!(x > 0.0f) || magnitude >= tangent * x)) {
         return y < 0.0f ? -limit : limit;
     }
     const float error = LabanLevelAtan2(y, x);
     return error > limit ? limit : (error < -limit ? -limit : error);
 }
 
+float LabanLevelRate(const float timeConstant) { return timeConstant > 0.0f ? 1.0f / timeConstant : (float)INFINITY; }
+
+float LabanLevelSteadyGain(const float dt, const float rate) { return dt * rate < 1.0f ? dt * rate : 1.0f; }
+
 float LabanLevelGain(const float dt, const float rate, const float count, bool *const startUp) {
-    const float steady = dt * rate < 1.0f ? dt * rate : 1.0f;
+    const float steady = LabanLevelSteadyGain(dt, rate);
     const bool averaging = (count + 1.0f) * steady < 1.0f;
     if (startUp != NULL) {
         *startUp = averaging;

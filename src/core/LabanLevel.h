@@ -66,6 +66,12 @@ float LabanLevelAtan2(float y, float x);
  */
 float LabanLevelHeadingError(float x, float y, float limit);
 
+/** The rate of a first-order low-pass filter, 1/τ (1/s) for a time constant τ > 0 (s), else INFINITY. */
+float LabanLevelRate(float timeConstant);
+
+/** Gain of a first-order low-pass filter past its start-up: dt·rate (rate = 1/τ, 1/s), at most 1. */
+float LabanLevelSteadyGain(float dt, float rate);
+
 /**
  * Gain of a first-order low-pass filter: dt·rate (rate = 1/τ, 1/s), at most 1, but
  * never below 1/(n+1), so that the first n samples are averaged (start-up). No

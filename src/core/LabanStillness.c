@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "LabanConfig.h"
+#include "LabanLevel.h"
 #include "LabanVector.h"
 
 const LabanStillnessSettings LabanStillnessDefaultSettings = LABAN_STILLNESS_DEFAULTS;
@@ -23,7 +24,7 @@ void LabanStillnessSetSettings(LabanStillness *const detector, const LabanStilln
     c->threshold2[LABAN_STILLNESS_GYROSCOPE] = RadiansSquared(settings->gyroThreshold);
     c->threshold2[LABAN_STILLNESS_ACCELEROMETER] = Square(settings->accelThreshold);
     c->tilt2 = RadiansSquared(settings->maximumTilt);
-    c->meanRate = settings->timeConstant > 0.0f ? 1.0f / settings->timeConstant : (float)INFINITY;
+    c->meanRate = LabanLevelRate(settings->timeConstant);
     c->minimumDuration = settings->minimumDuration;
     c->rateChange2 = RadiansSquared(settings->maximumRateChange);
 }
@@ -86,7 +87,7 @@ bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStilln
         detector->sinceField += dt;
         /* dt/τ, but 1/n over the first blocks: the means start as plain averages, so that
          * the first block's noise does not linger in them. */
-        const float steady = dt * c->meanRate < 1.0f ? dt * c->meanRate : 1.0f;
+        const float steady = LabanLevelSteadyGain(dt, c->meanRate);
         const float average = 1.0f / (detector->blocks + 1.0f);
         alpha = average > steady ? average : steady;
         if (average > steady) {
