@@ -37,7 +37,7 @@ static float Clamp(const float x, const float limit) { return x > limit ? limit 
 
 static float Minimum(const float a, const float b) { return a < b ? a : b; }
 
-static float Square(const float x) { return x * x; }
+LABAN_NOINLINE static float Square(const float x) { return x * x; }
 
 LABAN_NOINLINE static float RadiansSquared(const float degrees) { return Square(LabanRadiansFromDegrees(degrees)); }
 
@@ -85,7 +85,7 @@ void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings 
  * m_k - ω × (lag_k m_k); the field is near constant over a block, so Σ lag_k m_k ≈
  * lag Σ m_k with `lag` the mean lag; the second order, ω × (ω × lag m)·lag/2, leaves a
  * direction error of φ³/6 (1e-4 rad at 200°/s over 40 ms). */
-LABAN_NOINLINE static void FieldIntoInertial(LabanFilter *const filter, float *const out, const float *const rate) {
+static void FieldIntoInertial(LabanFilter *const filter, float *const out, const float *const rate) {
     const float inverse = 1.0f / filter->block.fieldCount;
     const float lag = filter->block.samples.duration - filter->block.fieldTimes * inverse;
     float *const mean = filter->block.sums.closed.field;
@@ -103,8 +103,7 @@ LABAN_NOINLINE static void FieldIntoInertial(LabanFilter *const filter, float *c
 
 /* The first reading: the strapdown frame starts level (its roll and pitch), and the
  * heading from the first reading's field (nullable; else 0 until the first field). */
-LABAN_NOINLINE static void Start(LabanFilter *const filter, const float *const accelerometer,
-                                 const float *const field) {
+static void Start(LabanFilter *const filter, const float *const accelerometer, const float *const field) {
     if (!LabanLevelUprightTo(filter->strapdown, accelerometer, NULL)) {
         return; /* a zero or downward reading (the strapdown stays the identity): wait for another */
     }
@@ -121,8 +120,8 @@ LABAN_NOINLINE static void Start(LabanFilter *const filter, const float *const a
 
 /* Inclination: gravity in I low-passed by two stages; writes the correction's change
  * (a rotation vector in I, rad) once the start-up is over, else zero. */
-LABAN_NOINLINE static void CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
-                                              float *const drift) {
+static void CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
+                               float *const drift) {
     /* drift: float[2], the change's (x, y); its z is 0. At start-up the blocks are
      * averaged by their samples (a block of n weighs n), as single readings would be. */
     const float rate = filter->coefficients.accelStageRate;
@@ -175,7 +174,7 @@ static void FollowCandidate(LabanFilter *const filter, const bool follow, const 
  * against the reference) and returns true when it may correct the heading. A disturbed
  * field that stays steady while the body turns far enough becomes the reference, and
  * the heading starts again. */
-LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *const field, const float dt) {
+static bool AcceptField(LabanFilter *const filter, const float *const field, const float dt) {
     const float smooth = LabanLevelGain(dt, 1.0f / INDICATOR_TIME_CONSTANT, filter->smoothCount, NULL);
     filter->smoothCount += 1.0f;
     LabanVectorBlend(filter->fieldSmooth, field, smooth, 2);
@@ -216,8 +215,8 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
 
 /* Heading: the block's field turned into I and levelled; writes the heading
  * correction's drift (a turn about Up, seen in I, rad) for the bias, or leaves it zero. */
-LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial,
-                                          const bool still, float *const drift) {
+static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial, const bool still,
+                           float *const drift) {
     const LabanFilterCoefficients *const c = &filter->coefficients;
     const float *const h = filter->heading;
     const float dt = filter->fieldTime;
@@ -393,7 +392,8 @@ static void Integrate(LabanFilter *const filter, const float *const gyro, const 
 
 /* The block's sums (LabanStillnessBlock) and Σ Φ_k × a_k, for turning its mean
  * accelerometer into I exactly to first order (CloseBlock). */
-static void Accumulate(LabanFilter *const filter, const float *const gyro, const float *const accel, const float dt) {
+LABAN_NOINLINE static void Accumulate(LabanFilter *const filter, const float *const gyro, const float *const accel,
+                                      const float dt) {
     const float *const angle = filter->block.sums.open.angle;
     float *const moment = filter->block.sums.open.accelMoment;
     moment[0] += angle[1] * accel[2] - angle[2] * accel[1];
