@@ -394,11 +394,9 @@ static void Integrate(LabanFilter *const filter, const float *const gyro, const 
  * accelerometer into I exactly to first order (CloseBlock). */
 LABAN_NOINLINE static void Accumulate(LabanFilter *const filter, const float *const gyro, const float *const accel,
                                       const float dt) {
-    const float *const angle = filter->block.sums.open.angle;
-    float *const moment = filter->block.sums.open.accelMoment;
-    moment[0] += angle[1] * accel[2] - angle[2] * accel[1];
-    moment[1] += angle[2] * accel[0] - angle[0] * accel[2];
-    moment[2] += angle[0] * accel[1] - angle[1] * accel[0];
+    float moment[3]; /* Φ × a, added: the same rounding as written out */
+    LabanVectorCross(moment, filter->block.sums.open.angle, accel);
+    LabanVectorAdd(filter->block.sums.open.accelMoment, moment, 3);
     LabanStillnessAccumulate(&filter->block.samples, gyro, accel, dt);
 }
 
