@@ -373,21 +373,22 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
 
 /* The strapdown step, q ⊗ (1, h) with h = (ω - b)·dt/2 (first order, renormalised
  * once a block): w' = w - v·h, v' = v + w h + v × h; and the body's turn since the
- * block began, Φ += 2h. Written out, not in loops: it runs every sample. */
-static void Integrate(LabanFilter *const filter, const float *const gyro, const float half) {
+ * block began, Φ += 2h. It runs every sample: h and Φ in one loop, the product
+ * written out (a loop over it costs a thousand cycles a sample). */
+LABAN_NOINLINE static void Integrate(LabanFilter *const filter, const float *const gyro, const float half) {
     float *const q = filter->strapdown;
     float *const angle = filter->block.sums.open.angle;
-    const float hx = (gyro[0] - filter->bias[0]) * half;
-    const float hy = (gyro[1] - filter->bias[1]) * half;
-    const float hz = (gyro[2] - filter->bias[2]) * half;
+    float h[3];
+    for (size_t i = 0; i < 3; i++) {
+        h[i] = (gyro[i] - filter->bias[i]) * half;
+        angle[i] += h[i] + h[i];
+    }
+    const float hx = h[0], hy = h[1], hz = h[2];
     const float w = q[0], x = q[1], y = q[2], z = q[3];
     q[0] = w - x * hx - y * hy - z * hz;
     q[1] = x + w * hx + y * hz - z * hy;
     q[2] = y + w * hy + z * hx - x * hz;
     q[3] = z + w * hz + x * hy - y * hx;
-    angle[0] += hx + hx;
-    angle[1] += hy + hy;
-    angle[2] += hz + hz;
 }
 
 /* The block's sums (LabanStillnessBlock) and Σ Φ_k × a_k, for turning its mean
