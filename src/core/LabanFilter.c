@@ -41,13 +41,14 @@ LABAN_NOINLINE static float Square(const float x) { return x * x; }
 
 LABAN_NOINLINE static float RadiansSquared(const float degrees) { return Square(LabanRadiansFromDegrees(degrees)); }
 
-/* One Newton step for 1/|x|, x·(3 - |x|²)/2: unit length for an x within about 1e-3 of it. */
-static void UnitStep(float *const x, const size_t n) {
-    const float scale = 1.5f - 0.5f * LabanVectorSquares(x, n);
-    for (size_t i = 0; i < n; i++) {
-        x[i] *= scale;
+LABAN_NOINLINE static void ScaleQuaternion(float *const q, const float scale) {
+    for (size_t i = 0; i < 4; i++) {
+        q[i] *= scale;
     }
 }
+
+/* One Newton step for 1/|q|, q·(3 - |q|²)/2: unit length for a q within about 1e-3 of it. */
+static void UnitStep(float *const q) { ScaleQuaternion(q, 1.5f - 0.5f * LabanVectorSquares(q, 4)); }
 
 void LabanFilterSetSettings(LabanFilter *const filter, const LabanFilterSettings *const settings) {
     const LabanFilterSettings *const s = settings != NULL ? settings : &LabanFilterDefaultSettings;
@@ -359,14 +360,7 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
     float *const q = filter->strapdown;
     const float norm2 = LabanVectorSquares(q, 4);
     const float stray = fabsf(norm2 - 1.0f); /* a float: avr-libc's fabsf is fabs, a double */
-    if (stray < 0.01f) {
-        UnitStep(q, 4);
-    } else {
-        const float scale = 1.0f / sqrtf(norm2);
-        for (size_t i = 0; i < 4; i++) {
-            q[i] *= scale;
-        }
-    }
+    ScaleQuaternion(q, stray < 0.01f ? 1.5f - 0.5f * norm2 : 1.0f / sqrtf(norm2)); /* the first: UnitStep's */
     memset(&filter->block, 0, sizeof filter->block);
     half->pending = false;
 }
@@ -454,7 +448,7 @@ LabanQuaternion LabanFilterGetQuaternion(const LabanFilter *const filter) {
     /* Scaled to unit length by one Newton step (the strapdown's norm grows by up to 1e-5
      * within a block). */
     LabanLevelTurnProduct(q, turn, product, 4);
-    UnitStep(q, 4);
+    UnitStep(q);
     const LabanQuaternion unit = {q[0], q[1], q[2], q[3]};
     return unit;
 }
@@ -462,7 +456,7 @@ LabanQuaternion LabanFilterGetQuaternion(const LabanFilter *const filter) {
 LabanQuaternion LabanFilterGetStrapdown(const LabanFilter *const filter) {
     float q[4];
     memcpy(q, filter->strapdown, sizeof q);
-    UnitStep(q, 4); /* unit length, as GetQuaternion */
+    UnitStep(q); /* unit length, as GetQuaternion */
     const LabanQuaternion strapdown = {q[0], q[1], q[2], q[3]};
     return strapdown;
 }
