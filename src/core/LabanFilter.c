@@ -367,22 +367,27 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
 
 /* The strapdown step, q ⊗ (1, h) with h = (ω - b)·dt/2 (first order, renormalised
  * once a block): w' = w - v·h, v' = v + w h + v × h; and the body's turn since the
- * block began, Φ += 2h. It runs every sample: h and Φ in one loop, the product
- * written out (a loop over it costs a thousand cycles a sample). */
+ * block began, Φ += 2h. It runs every sample: each sum in the order of the written-out
+ * products (w - x hx - y hy - z hz; x + w hx + y hz - z hy, and so on round the axes). */
 LABAN_NOINLINE static void Integrate(LabanFilter *const filter, const float *const gyro, const float half) {
     float *const q = filter->strapdown;
     float *const angle = filter->block.sums.open.angle;
-    float h[3];
+    /* v and h twice over, so that [i + 1] and [i + 2] are the next axes without wrapping. */
+    float h[5];
+    const float v[5] = {q[1], q[2], q[3], q[1], q[2]};
     for (size_t i = 0; i < 3; i++) {
         h[i] = (gyro[i] - filter->bias[i]) * half;
         angle[i] += h[i] + h[i];
     }
-    const float hx = h[0], hy = h[1], hz = h[2];
-    const float w = q[0], x = q[1], y = q[2], z = q[3];
-    q[0] = w - x * hx - y * hy - z * hz;
-    q[1] = x + w * hx + y * hz - z * hy;
-    q[2] = y + w * hy + z * hx - x * hz;
-    q[3] = z + w * hz + x * hy - y * hx;
+    h[3] = h[0];
+    h[4] = h[1];
+    const float w = q[0];
+    float scalar = w;
+    for (size_t i = 0; i < 3; i++) {
+        scalar -= v[i] * h[i];
+        q[i + 1] = v[i] + w * h[i] + v[i + 1] * h[i + 2] - v[i + 2] * h[i + 1];
+    }
+    q[0] = scalar;
 }
 
 /* The block's sums (LabanStillnessBlock) and Σ Φ_k × a_k, for turning its mean
