@@ -225,7 +225,8 @@ static void CorrectHeading(LabanFilter *const filter, const float *const fieldIn
     LabanVectorRotate(level, filter->inclination, fieldInertial, false);
     /* The level field's horizontal part turned by the heading: the turn about Up (w, z)
      * by its angle's cosine and sine. */
-    const float turn[2] = {h[0] * h[0] - h[1] * h[1], 2.0f * h[0] * h[1]};
+    float turn[2]; /* (w² - z², 2wz): the heading's turn composed with itself */
+    LabanLevelTurnProduct(turn, h, h, 2);
     float horizontal[2]; /* north, west */
     LabanLevelTurnProduct(horizontal, turn, level, 2);
     const float horizontal2 = LabanVectorSquares(horizontal, 2);
@@ -265,7 +266,11 @@ static void CorrectHeading(LabanFilter *const filter, const float *const fieldIn
  * reduced by the share of the three axes it tells about. */
 LABAN_NOINLINE static void LearnBias(LabanFilter *const filter, const float *const drift, const float noise2,
                                      const float share, const float inverseDt) {
-    if (drift[0] == 0.0f && drift[1] == 0.0f && drift[2] == 0.0f) {
+    bool zero = true;
+    for (size_t i = 0; i < 3; i++) {
+        zero = zero && drift[i] == 0.0f;
+    }
+    if (zero) {
         return;
     }
     const float limit = filter->coefficients.biasLimit;
