@@ -255,8 +255,9 @@ static void CorrectHeading(LabanFilter *const filter, const float *const fieldIn
         /* A turn about Up, seen in I: Up turned back by the inclination (w, x, y, 0) is
          * (-2wy, 2wx, 1 - 2(x² + y²)). */
         const float *const q = filter->inclination;
-        drift[0] = -2.0f * q[0] * q[2] * change;
-        drift[1] = 2.0f * q[0] * q[1] * change;
+        const float w2 = 2.0f * q[0]; /* (-2w)·y·change is -(2w·y·change): the same rounding */
+        drift[0] = -(w2 * q[2] * change);
+        drift[1] = w2 * q[1] * change;
         drift[2] = (1.0f - 2.0f * LabanVectorSquares(&q[1], 2)) * change;
     }
 }
