@@ -19,9 +19,9 @@ import avr_bench  # noqa: E402  (sim/ is not a package)
 
 BUDGET = avr_bench.BUDGET
 #: Bytes the estimator's code may take until it meets BUDGET["flash_estimator"]: what it
-#: measured when this estimator landed (17,408 B: its fast path written out, which cycles needed, and
-#: LabanAngle, the one atan2 and sin/cos of the whole core), rounded up.
-FLASH_CEILING = 17_500
+#: measures now (14,264 B: 17,408 B when it landed, then its slow path and its strapdown
+#: step in loops over shared vector code, docs/avr.md), rounded up.
+FLASH_CEILING = 14_300
 
 
 @pytest.fixture(scope="module", params=avr_bench.BENCH_RATES_HZ, ids=lambda rate: f"{rate:g}Hz")
