@@ -74,6 +74,9 @@ class MagnetometerOutput:
     measured_at: FloatArray  #: (K,) s, when the chip measured
     magnetometer: FloatArray  #: (N, 3) µT, body frame; NaN rows without a new sample
     overflow_rows: FloatArray  #: (N,) 1 on rows whose new sample overflowed (-4096), else 0
+    #: (K, 3) µT on the chip's axes, noise included, before rounding to counts: what the
+    #: firmware-in-the-loop feed turns into the counts of other gains and of the QMC5883L
+    chip_field: FloatArray
 
     @property
     def overflows(self) -> int:
@@ -114,9 +117,10 @@ def simulate_magnetometer(
     # Two samples before one read: the register holds the later one.
     keep &= np.append(rows[1:] != rows[:-1], True)
     data, rows, measured_at, overflow_rows = data[keep], rows[keep], measured_at[keep], overflow[keep]
+    chip_field = chip[keep]
     decoded = hmc5883l.decode(data, gain)
     magnetometer = np.full((len(log_times), 3), np.nan)
     magnetometer[rows] = errors.axes.to_body(decoded.magnetometer)
     flags = np.zeros(len(log_times))
     flags[rows] = overflow_rows.any(axis=1)
-    return MagnetometerOutput(data, rows, measured_at, magnetometer, flags)
+    return MagnetometerOutput(data, rows, measured_at, magnetometer, flags, chip_field)
