@@ -7,7 +7,8 @@
 #                Cortex-M3 and Cortex-M4F), cross-target builds, lint and types,
 #                Python tests
 #   make bench   benchmarks, written to docs/benchmarks.md
-#   make sim     the simavr runner and the AVR bench programs (docs/avr.md)
+#   make sim     the simavr runner and the AVR bench programs (docs/avr.md), the simulated
+#                board and its probe sketch (docs/sim.md)
 
 SHELL := /bin/bash
 PYTHON ?= python3
@@ -19,9 +20,10 @@ APT_PACKAGES := build-essential cmake ninja-build python3 python3-venv python3-d
 	gcc-avr avr-libc binutils-avr gcc-arm-none-eabi libnewlib-arm-none-eabi \
 	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm
 # Commands that show the apt packages are present (one per package group); libsimavr-dev
-# (no command) is checked through pkg-config below, arduino-core-avr through its folder.
+# and arduino-core-avr (no command) are checked through pkg-config and the core's files below.
 APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size simavr pkg-config \
 	arduino-builder qemu-system-arm
+ARDUINO_HARDWARE := /usr/share/arduino/hardware
 
 CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)
 PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
@@ -45,7 +47,7 @@ $(STAMPS)/apt: Makefile
 	@missing=""; for c in $(APT_COMMANDS); do command -v $$c >/dev/null || missing="$$missing $$c"; done; \
 	$(PYTHON) -c 'import venv, ensurepip' 2>/dev/null || missing="$$missing python3-venv"; \
 	pkg-config --exists simavr 2>/dev/null || missing="$$missing libsimavr-dev"; \
-	test -d /usr/share/arduino/hardware/arduino/avr/cores || missing="$$missing arduino-core-avr"; \
+	test -f $(ARDUINO_HARDWARE)/arduino/avr/platform.txt || missing="$$missing arduino-core-avr"; \
 	if [ -n "$$missing" ]; then \
 	  echo "Installing system packages (missing:$$missing)"; \
 	  sudo=""; [ "$$(id -u)" -eq 0 ] || sudo="sudo"; \
@@ -77,6 +79,7 @@ $(STAMPS)/bench-deps: $(STAMPS)/venv Makefile
 # --- simavr: the runner and the AVR bench programs (sim/, docs/avr.md) ----------------
 SIM_BUILD := build/sim
 AVR_BUILD := $(SIM_BUILD)/avr
+PROBE_BUILD := $(SIM_BUILD)/probes
 AVR_CC := avr-gcc -mmcu=atmega328p
 # The core's flags on every target, read from tools/check_targets.sh so that the two
 # cannot differ.
@@ -88,7 +91,7 @@ AVR_HEADERS := $(wildcard src/core/*.h sim/*.h sim/avr/*.h)
 AVR_CORE_OBJECTS := $(patsubst src/core/%.c,$(AVR_BUILD)/core/%.o,$(wildcard src/core/*.c))
 # One bench program per estimator, the baseline (none), and the runner's own probes.
 SIM_PROGRAMS := $(SIM_BUILD)/laban-sim $(foreach v,laban seed none probe,$(AVR_BUILD)/bench-$(v).elf) \
-	$(AVR_BUILD)/silent.elf
+	$(AVR_BUILD)/silent.elf $(SIM_BUILD)/laban-board $(PROBE_BUILD)/BoardProbe/BoardProbe.ino.elf
 
 sim: $(SIM_PROGRAMS)
 
@@ -99,6 +102,25 @@ $(SIM_BUILD)/laban-sim: sim/LabanSimRunner.c sim/LabanBenchMailbox.h $(STAMPS)/a
 	@mkdir -p $(@D)
 	gcc -std=c99 -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -O2 -Isim \
 	  $$(pkg-config --cflags simavr | sed 's/-I/-isystem /g') $< -o $@ $$(pkg-config --libs simavr)
+
+# The simulated board (sim/board/, docs/sim.md): the firmware-in-the-loop harness.
+BOARD_SOURCES := $(wildcard sim/board/*.c sim/board/*.h)
+$(SIM_BUILD)/laban-board: $(BOARD_SOURCES) $(STAMPS)/apt
+	@mkdir -p $(@D)
+	gcc -std=c99 -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -O2 -Isim/board \
+	  $$(pkg-config --cflags simavr | sed 's/-I/-isystem /g') $(filter %.c,$^) -o $@ $$(pkg-config --libs simavr)
+
+# Sketches built as the Arduino IDE builds them for an Uno, with Debian's Arduino core
+# (-DDECIMAL_DIG=9: gcc-avr 5.4 lacks it and the 1.8 core needs it). The folder name
+# must be the sketch's name; the ELF is BUILD/<Name>/<Name>.ino.elf.
+ARDUINO_LIBRARIES := $(SIM_BUILD)/arduino-libraries
+ARDUINO_BUILDER := arduino-builder -hardware $(ARDUINO_HARDWARE) -hardware /usr/share/arduino-builder \
+	-tools /usr/share/arduino-builder -fqbn arduino:avr:uno -prefs compiler.cpp.extra_flags=-DDECIMAL_DIG=9
+$(PROBE_BUILD)/%.ino.elf: sim/board/probes/%.ino $(STAMPS)/apt
+	@mkdir -p $(@D) $(ARDUINO_LIBRARIES)
+	@$(ARDUINO_BUILDER) -libraries $(ARDUINO_LIBRARIES) -build-path $(abspath $(@D)) -compile $< \
+	  > $(@D)/build.log 2>&1 || { cat $(@D)/build.log >&2; exit 1; }
+	@tail -n 2 $(@D)/build.log
 
 $(AVR_BUILD)/core/%.o: src/core/%.c $(AVR_HEADERS) tools/check_targets.sh $(STAMPS)/apt
 	@test -n "$(CORE_FLAGS)" || { echo "error: no flags=(...) in tools/check_targets.sh: the AVR flags come from there" >&2; exit 1; }
