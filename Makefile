@@ -91,7 +91,8 @@ AVR_HEADERS := $(wildcard src/core/*.h sim/*.h sim/avr/*.h)
 AVR_CORE_OBJECTS := $(patsubst src/core/%.c,$(AVR_BUILD)/core/%.o,$(wildcard src/core/*.c))
 # One bench program per estimator, the baseline (none), and the runner's own probes.
 SIM_PROGRAMS := $(SIM_BUILD)/laban-sim $(foreach v,laban seed none probe,$(AVR_BUILD)/bench-$(v).elf) \
-	$(AVR_BUILD)/silent.elf $(SIM_BUILD)/laban-board $(PROBE_BUILD)/BoardProbe/BoardProbe.ino.elf
+	$(AVR_BUILD)/silent.elf $(SIM_BUILD)/laban-board \
+	$(foreach p,BoardProbe TwiPoll,$(PROBE_BUILD)/$(p)/$(p).ino.elf)
 
 sim: $(SIM_PROGRAMS)
 

@@ -27,7 +27,7 @@ import struct
 import subprocess
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any, Literal
@@ -135,6 +135,8 @@ class SimBoard:
             (counted from the start) has started; that byte is written, later ones not.
         power_off_after_eeprom_writes: power the board off and on there instead; that
             byte is left erased (0xFF).
+        reset_at: simulated times (s, increasing) at which to reset the AVR (its reset
+            pin), wherever the firmware is then.
         realtime: keep simulated time to the wall clock (a live board).
         trace_i2c: every I2C event on the harness's stderr (the `log`).
         harness: laban-board's path (default: find_harness()).
@@ -155,6 +157,7 @@ class SimBoard:
         mpu_id: int = 0x68,
         reset_after_eeprom_writes: int | None = None,
         power_off_after_eeprom_writes: int | None = None,
+        reset_at: Sequence[float] = (),
         realtime: bool = False,
         trace_i2c: bool = False,
         harness: str | Path | None = None,
@@ -183,6 +186,8 @@ class SimBoard:
             self._options += ["--reset-after-eeprom-writes", str(int(reset_after_eeprom_writes))]
         if power_off_after_eeprom_writes is not None:
             self._options += ["--power-off-after-eeprom-writes", str(int(power_off_after_eeprom_writes))]
+        for t in reset_at:
+            self._options += ["--reset-at", repr(float(t))]
         if realtime:
             self._options.append("--realtime")
         if trace_i2c:

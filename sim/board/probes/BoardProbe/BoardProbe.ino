@@ -15,6 +15,7 @@
 //   m A K        K (decimal) MPU6050 samples: poll INT_STATUS until DATA_RDY, read the 14
 //                data bytes: "m <hex>" each
 //   f A N        read N (decimal) bytes from FIFO_R_W in pieces of 28: "f <hex>"
+//   P A R N      read register R of the chip at A N (decimal) times, back to back: "P <hex>"
 //   L N W        print N lines "L <i> <W-byte filler>" (decimal)
 //   x N          take N raw bytes (decimal): "a <count>" after every 32, then
 //                "x <count> <crc32>"
@@ -161,6 +162,19 @@ static void command(char *cursor) {
       uint8_t got = Wire.requestFrom(address, piece);
       for (uint8_t i = 0; i < got; i++) hex(Wire.read());
       count -= piece;
+    }
+    Serial.println();
+  } else if (strcmp(name, "P") == 0) {
+    uint8_t address = number(&cursor, 16);
+    uint8_t reg = number(&cursor, 16);
+    unsigned long count = number(&cursor, 10);
+    Serial.print(F("P "));
+    for (unsigned long k = 0; k < count; k++) {
+      Wire.beginTransmission(address);
+      Wire.write(reg);
+      Wire.endTransmission(false);
+      Wire.requestFrom(address, (uint8_t)1);
+      hex(Wire.read());
     }
     Serial.println();
   } else if (strcmp(name, "L") == 0) {
