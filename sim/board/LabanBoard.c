@@ -454,14 +454,18 @@ static void WriteSummary(FILE *out) {
     const avr_t *avr = board.avr;
     const double wall = WallSeconds();
     const double simulated = Seconds((uint64_t)avr->cycle);
+    struct timespec cpuTime;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpuTime);
+    const double cpu = (double)cpuTime.tv_sec + (double)cpuTime.tv_nsec * 1e-9;
     fprintf(out, "{\"program\": ");
     LabanBoardJsonString(out, board.options.program);
     fprintf(out, ", \"setup\": ");
     LabanBoardJsonString(out, board.options.setup);
     fprintf(out, ", \"frequency_hz\": %" PRIu32 ", \"ended\": ", board.options.frequency);
     LabanBoardJsonString(out, board.ended != NULL ? board.ended : "quit");
-    fprintf(out, ", \"cycles\": %" PRIu64 ", \"simulated_s\": %.6f, \"wall_s\": %.3f, \"simulated_per_wall\": %.3f, ",
-            (uint64_t)avr->cycle, simulated, wall, wall > 0.0 ? simulated / wall : 0.0);
+    fprintf(out, ", \"cycles\": %" PRIu64 ", \"simulated_s\": %.6f, \"wall_s\": %.3f, \"cpu_s\": %.3f, "
+                 "\"simulated_per_wall\": %.3f, ",
+            (uint64_t)avr->cycle, simulated, wall, cpu, wall > 0.0 ? simulated / wall : 0.0);
     fprintf(out, "\"resets\": %" PRIu64 ", \"reset_log\": [", board.totalResets);
     for (unsigned i = 0; i < board.resetCount; ++i) {
         fprintf(out, "%s{\"cycle\": %" PRIu64 ", \"cause\": \"%s\"}", i == 0 ? "" : ", ", board.resets[i].cycle,
