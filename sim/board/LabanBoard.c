@@ -20,6 +20,8 @@
  *                   line delivers them, starting now)
  *      reset KIND   reset the AVR now: external (the reset pin) or power (power off
  *                   and on: the chips too)
+ *      trip K KIND  reset (KIND external) or power off and on (power) just after the
+ *                   K-th EEPROM byte write from now has started
  *      eeprom       the EEPROM's content
  *      quit         save the EEPROM, give the summary, exit
  *    Events, each a 13-byte header (type, u64 cycle, u32 length; little-endian) and
@@ -742,13 +744,24 @@ static void ControlLoop(void) {
             const bool power = strcmp(kind, "power") == 0;
             Reset(power ? "power" : "external", power); /* kept in the summary: a literal, not the line */
             fflush(board.events);
+        } else if (strcmp(line, "trip") == 0) {
+            char *kind = argument != NULL ? strchr(argument, ' ') : NULL;
+            if (kind != NULL) {
+                *kind++ = '\0';
+            }
+            const uint64_t writes = Whole(argument != NULL ? argument : "", "trip");
+            if (writes == 0 || kind == NULL || (strcmp(kind, "external") != 0 && strcmp(kind, "power") != 0)) {
+                Fatal(LABAN_BOARD_EXIT_PROTOCOL, "trip takes a count from 1 and external or power");
+            }
+            LabanBoardEepromTripAfter(board.eeprom, LabanBoardEepromWrites(board.eeprom) + writes,
+                                      strcmp(kind, "power") == 0, OnEepromTrip, NULL);
         } else if (strcmp(line, "eeprom") == 0) {
             Emit('E', (uint64_t)board.avr->cycle, LabanBoardEepromData(board.eeprom), LABAN_BOARD_EEPROM_BYTES);
             fflush(board.events);
         } else if (strcmp(line, "quit") == 0) {
             break;
         } else {
-            Fatal(LABAN_BOARD_EXIT_PROTOCOL, "unknown control command '%s' (run, line, send, reset, eeprom, quit)",
+            Fatal(LABAN_BOARD_EXIT_PROTOCOL, "unknown control command '%s' (run, line, send, reset, trip, eeprom, quit)",
                   line);
         }
     }

@@ -222,6 +222,10 @@ bool LabanBoardEepromSave(const LabanBoardEeprom *e, char *error, const size_t e
     return true;
 }
 
+uint64_t LabanBoardEepromWrites(const LabanBoardEeprom *e) {
+    return e->writes;
+}
+
 const uint8_t *LabanBoardEepromData(const LabanBoardEeprom *e) {
     return e->memory;
 }

@@ -28,6 +28,9 @@ LabanBoardEeprom *LabanBoardEepromAttach(avr_t *avr, const char *path);
 void LabanBoardEepromTripAfter(LabanBoardEeprom *eeprom, uint64_t writes, bool powerLoss,
                                LabanBoardEepromTrip trip, void *context);
 
+/** Byte writes started since the harness began. */
+uint64_t LabanBoardEepromWrites(const LabanBoardEeprom *eeprom);
+
 /** Writes the memory back to its file (nothing without a file); false on failure. */
 bool LabanBoardEepromSave(const LabanBoardEeprom *eeprom, char *error, size_t errorSize);
 

@@ -730,6 +730,22 @@ def test_a_reset_after_the_kth_eeprom_write_leaves_the_rest_unwritten(tmp_path: 
     assert stored[7:] == old[7:]
 
 
+def test_resets_armed_during_a_run_cut_each_write_at_its_byte(tmp_path: Path) -> None:
+    """What a test of interrupted calibration writes does: one board, one write cut at
+    each byte in turn; the bytes before the cut are new, those after it old."""
+    rng = np.random.default_rng(12)
+    with board(eeprom=tmp_path / "board.eeprom") as b:
+        b.wait_line(b"boot")
+        for k in (1, 4, 8):
+            old, new = bytes(rng.integers(0, 256, 8, dtype=np.uint8)), bytes(rng.integers(0, 256, 8, dtype=np.uint8))
+            eeprom_write(b, 0x40, old)
+            b.reset_after_eeprom_writes(k)
+            b.send_line("ew 40 " + " ".join(f"{v:x}" for v in new))
+            assert b.wait_line(b"boot", timeout=1.0).text == b"boot 02"
+            assert eeprom_read(b, 0x40, 8) == new[:k] + old[k:]
+        assert len(b.resets) == 3
+
+
 # --- the feed ---------------------------------------------------------------------------
 
 

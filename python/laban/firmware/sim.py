@@ -364,6 +364,15 @@ class SimBoard:
         while len(self.resets) == count:
             self._event(deadline)
 
+    def reset_after_eeprom_writes(self, count: int, *, power: bool = False) -> None:
+        """Arms a reset just after the `count`-th EEPROM byte write from now has started
+        (that byte is written, later ones not; with `power`, the board loses power
+        there: that byte is left erased and the chips reset too). It happens during a
+        later run or wait; `resets` records it."""
+        if count < 1:
+            raise ValueError(f"count is 1 or more (the next byte written), not {count}")
+        self._command(f"trip {int(count)} {'power' if power else 'external'}")
+
     def eeprom(self) -> bytes:
         """The EEPROM's 1024 bytes now."""
         self._command("eeprom")
