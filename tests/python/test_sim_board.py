@@ -9,6 +9,7 @@ at the same cycles), so cycle-level figures are asserted; wall-clock speed is no
 
 from __future__ import annotations
 
+import itertools
 import re
 import subprocess
 import zlib
@@ -641,6 +642,42 @@ def test_thousands_of_lines_come_out_without_a_stall() -> None:
     # The line rate is the serial port's: every byte one frame time, back to back.
     sent = sum(len(line.text) + 2 for line in lines[1:])
     assert last.cycle - first.cycle == pytest.approx(sent * FRAME_CYCLES, rel=0.002)
+
+
+@pytest.mark.parametrize(("baud", "frame"), [(250_000, 640), (500_000, 320), (1_000_000, 160)])
+def test_the_baud_rate_sets_the_frame_time_both_ways(baud: int, frame: int) -> None:
+    """U2X, UBRR = 7, 3, 1: 64, 32, 16 cycles a bit. The output is paced by the frame
+    time as long as the firmware keeps up; at 1 Mbaud it does not (Print and
+    HardwareSerial cost about 230 cycles a byte), and the line rate is the firmware's,
+    never faster than the frames."""
+    with board() as b:
+        b.wait_line(b"boot")
+        b.command(f"b {baud}", f"b {baud}".encode())
+        b.send_line("L 200 40")
+        lines = [b.wait_line(b"L ") for _ in range(200)]
+        spans = [(later.cycle - earlier.cycle, len(later.text) + 2) for earlier, later in itertools.pairwise(lines)]
+        assert all(cycles >= count * frame for cycles, count in spans)  # never faster than the line
+        total = sum(cycles for cycles, _ in spans) / sum(count * frame for _, count in spans)
+        if frame >= 320:
+            assert total == pytest.approx(1.0, abs=0.002)  # back to back (a cycle or two of jitter)
+        else:
+            assert total > 1.2  # the firmware is slower than the line
+        # Input back to back: at 1 Mbaud the echo (about 230 cycles a byte) falls behind
+        # the 160-cycle frames and the core's 64-byte receive buffer would overflow after
+        # about 200 bytes, so there the text is shorter than the buffer's worth of lag.
+        count = 300 if frame >= 320 else 60
+        text = bytes(np.random.default_rng(13).integers(48, 123, count, dtype=np.uint8))
+        b.send_line(f"y {count}")
+        b.run(0.001)
+        start = b.cycle
+        b.send(text)
+        echo = b.wait_line(re.compile(rf"y {count}$".encode()))
+        assert echo.text == text + f"y {count}".encode()
+        if frame >= 640:  # the echo keeps up (at 500 kbaud it lags ~10%): the frames, "y N\r\n", a frame or two
+            tail = len(f"y {count}\r\n")
+            assert (count + tail) * frame <= echo.cycle - start <= (count + tail + 3) * frame
+        uart = b.stop()["uart"]
+    assert (uart["baud"], uart["frame_cycles"]) == (baud, frame)
 
 
 def test_a_long_text_in_32_byte_pieces_arrives_intact() -> None:

@@ -12,6 +12,7 @@
 //   p A          is anything at A: "p <status>"
 //   c HZ         Wire.setClock(HZ, decimal)            t US  Wire.setWireTimeout(US, decimal)
 //   d MS         delay(MS, decimal)                    u     "u <micros>"
+//   b BAUD       Serial.begin(BAUD, decimal), then "b <BAUD>" at the new rate
 //   m A K        K (decimal) MPU6050 samples: poll INT_STATUS until DATA_RDY, read the 14
 //                data bytes: "m <hex>" each
 //   f A N        read N (decimal) bytes from FIFO_R_W in pieces of 28: "f <hex>"
@@ -127,6 +128,13 @@ static void command(char *cursor) {
   } else if (strcmp(name, "d") == 0) {
     delay(number(&cursor, 10));
     Serial.println(F("d ok"));
+  } else if (strcmp(name, "b") == 0) {
+    unsigned long baud = number(&cursor, 10);
+    Serial.flush();
+    Serial.end();
+    Serial.begin(baud);
+    Serial.print(F("b "));
+    Serial.println(baud);
   } else if (strcmp(name, "u") == 0) {
     Serial.print(F("u "));
     Serial.println(micros());
@@ -184,7 +192,11 @@ static void command(char *cursor) {
       Serial.print(F("L "));
       Serial.print(i);
       Serial.write(' ');
-      for (unsigned long k = 0; k < width; k++) Serial.write('a' + (i + k) % 26);
+      char c = 'a' + i % 26;
+      for (unsigned long k = 0; k < width; k++) {
+        Serial.write(c);
+        c = c == 'z' ? 'a' : c + 1;
+      }
       Serial.println();
     }
   } else if (strcmp(name, "x") == 0) {
