@@ -127,6 +127,9 @@ typedef struct {
     struct timespec wallStart;
     bool stdinOpen;
     uint64_t bytesFromHost;
+    uint16_t lowestSp;     /* the lowest stack pointer seen after any instruction, over the run */
+    uint32_t staticBytes;  /* the ELF's .data and .bss: SRAM from its start that the stack must not reach */
+    unsigned spHalfWritten; /* instructions left in which SPH has been written and SPL not yet */
 } Board;
 
 static Board board;
@@ -468,6 +471,13 @@ static void WriteSummary(FILE *out) {
     fprintf(out, ", \"cycles\": %" PRIu64 ", \"simulated_s\": %.6f, \"wall_s\": %.3f, \"cpu_s\": %.3f, "
                  "\"simulated_per_wall\": %.3f, ",
             (uint64_t)avr->cycle, simulated, wall, cpu, wall > 0.0 ? simulated / wall : 0.0);
+    /* The stack grows down from RAMEND; SP points at the next free byte. */
+    const unsigned sramStart = avr->ioend + 1u;
+    const unsigned staticEnd = sramStart + board.staticBytes;
+    fprintf(out, "\"stack\": {\"ramend\": %u, \"lowest_sp\": %u, \"peak_bytes\": %u, \"static_bytes\": %" PRIu32
+                 ", \"free_bytes\": %d}, ",
+            (unsigned)avr->ramend, (unsigned)board.lowestSp, (unsigned)avr->ramend - board.lowestSp, board.staticBytes,
+            (int)board.lowestSp + 1 - (int)staticEnd);
     fprintf(out, "\"resets\": %" PRIu64 ", \"reset_log\": [", board.totalResets);
     for (unsigned i = 0; i < board.resetCount; ++i) {
         fprintf(out, "%s{\"cycle\": %" PRIu64 ", \"cause\": \"%s\"}", i == 0 ? "" : ", ", board.resets[i].cycle,
@@ -621,7 +631,25 @@ static const char *Run(const uint64_t limit, const bool waitLine) {
         int state = cpu_Running;
         while ((uint64_t)avr->cycle < next && !board.attention && !interrupted) {
             const avr_flashaddr_t pc = avr->pc;
+            const uint16_t opcode =
+                pc < avr->flashend ? (uint16_t)(avr->flash[pc] | (avr->flash[pc + 1] << 8)) : 0u;
             state = avr_run(avr);
+            /* The stack's peak. SP lives in the data space, and an instruction (a CALL, a
+             * PUSH, an interrupt's entry) only lowers it by its own pushes, so its value
+             * after each is that instruction's lowest. A frame is set up or released by
+             * writing SPH, then SPL (OUT 0x3E, OUT 0x3F, OUT 0x3D, interrupts off): in
+             * between SP is half old, half new, up to 255 bytes off, and not looked at. */
+            if ((opcode & 0xFE0Fu) == 0xBE0Eu) {
+                board.spHalfWritten = 8; /* OUT SPH: SPL follows within a few instructions */
+            } else if ((opcode & 0xFE0Fu) == 0xBE0Du) {
+                board.spHalfWritten = 0; /* OUT SPL */
+            } else if (board.spHalfWritten > 0) {
+                --board.spHalfWritten;
+            }
+            if (board.spHalfWritten == 0) {
+                const uint16_t sp = (uint16_t)(avr->data[R_SPL] | (avr->data[R_SPH] << 8));
+                board.lowestSp = sp < board.lowestSp ? sp : board.lowestSp;
+            }
             if (state == cpu_Crashed) {
                 Fatal(LABAN_BOARD_EXIT_CRASH,
                       "the firmware crashed at PC 0x%04" PRIx32 " after %.6f s (simavr: %s): look for a write "
@@ -838,6 +866,8 @@ int main(int argc, char **argv) {
     if (firmware.flashsize == 0) {
         LabanBoardFail(LABAN_BOARD_EXIT_USAGE, "%s holds no program for the AVR", o->program);
     }
+    board.lowestSp = avr->ramend;
+    board.staticBytes = firmware.datasize + firmware.bsssize;
     board.coreResetChained = avr->reset;
     avr->reset = OnCoreReset;
 

@@ -170,6 +170,36 @@ def test_the_same_inputs_give_the_same_outputs_and_cycles(twin: Simulation) -> N
     assert session() == session()
 
 
+def test_the_summary_gives_the_stack_peak_and_the_cycles() -> None:
+    """The probe's "s N" recurses N calls deep, 64 bytes of locals a frame, and prints SP in
+    the deepest frame: that is the lowest SP of the run (nothing lower runs meanwhile),
+    and each call costs the same bytes. The frame set-up writes SPH, then SPL, whose half
+    old, half new value in between is not a stack use. At 20 calls the stack runs into
+    the sketch's .bss, and free_bytes says so."""
+
+    def peak(depth: int) -> tuple[int, dict[str, int], int]:
+        with board() as b:
+            b.wait_line(b"boot")
+            sp = int(b.command(f"s {depth}", b"s ").text.split()[1])
+            b.run(0.01)
+            summary = b.stop()
+        return sp, summary["stack"], summary["cycles"]
+
+    sizes = subprocess.run(["avr-size", str(PROBE)], capture_output=True, text=True, check=True).stdout
+    data, bss = (int(v) for v in sizes.splitlines()[1].split()[1:3])
+    peaks = {depth: peak(depth) for depth in (0, 1, 8, 20)}
+    for depth, (sp, stack, cycles) in peaks.items():
+        assert stack["ramend"] == 0x8FF and stack["static_bytes"] == data + bss
+        assert stack["lowest_sp"] == sp, depth
+        assert stack["peak_bytes"] == 0x8FF - sp
+        assert stack["free_bytes"] == sp + 1 - (0x100 + data + bss)
+        assert cycles > 0.01 * F
+    frame = peaks[0][0] - peaks[1][0]
+    assert 64 < frame < 80
+    assert peaks[0][0] - peaks[8][0] == 8 * frame
+    assert peaks[8][1]["free_bytes"] > 0 > peaks[20][1]["free_bytes"]
+
+
 def test_harness_errors_are_one_line_with_an_exit_code(tmp_path: Path) -> None:
     def run(*arguments: str) -> subprocess.CompletedProcess[str]:
         return subprocess.run([str(HARNESS), *arguments], capture_output=True, text=True, timeout=60)

@@ -21,6 +21,7 @@
 //   x N          take N raw bytes (decimal): "a <count>" after every 32, then
 //                "x <count> <crc32>"
 //   y N          echo N raw bytes back as they come, then "y <count>"
+//   s N          recurse N (decimal) calls deep, 64 bytes of locals each: "s <SP at the deepest>"
 //   ew ADDR B... write EEPROM bytes (EEPROM.write): "ew <count> <micros>"
 //   er ADDR N    read N (decimal) EEPROM bytes: "er <hex>"
 //   q            stop: sleep with interrupts off
@@ -52,6 +53,16 @@ static char *next(char **cursor) {
   if (*p == ' ') *p++ = '\0';
   *cursor = p;
   return start;
+}
+
+// The stack pointer N calls down, each frame holding 64 bytes (pad is used after the
+// call, so the compiler can neither inline nor turn the recursion into a loop).
+static uint16_t __attribute__((noinline)) deepest(unsigned depth) {
+  volatile uint8_t pad[64];
+  pad[0] = (uint8_t)depth;
+  if (depth == 0) return SP;
+  uint16_t sp = deepest(depth - 1);
+  return sp + pad[0] - (uint8_t)depth;
 }
 
 static unsigned long number(char **cursor, int base) {
@@ -218,6 +229,10 @@ static void command(char *cursor) {
     for (unsigned long i = 0; i < count; i++) Serial.write((uint8_t)readByte());
     Serial.print(F("y "));
     Serial.println(count);
+  } else if (strcmp(name, "s") == 0) {
+    uint16_t sp = deepest(number(&cursor, 10));
+    Serial.print(F("s "));
+    Serial.println(sp);
   } else if (strcmp(name, "ew") == 0) {
     unsigned address = number(&cursor, 16);
     unsigned count = 0;
