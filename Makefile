@@ -6,6 +6,8 @@
 #   make test    every test: C unit tests (ctest, sanitizers; and on an emulated
 #                Cortex-M3 and Cortex-M4F), cross-target builds, lint and types,
 #                Python tests
+#   make firmware  the Arduino firmware and its examples (docs/firmware.md); prints
+#                the main sketch's ELF
 #   make bench   benchmarks, written to docs/benchmarks.md
 #   make sim     the simavr runner and the AVR bench programs (docs/avr.md), the simulated
 #                board and its probe sketch (docs/sim.md)
@@ -29,7 +31,7 @@ CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)
 PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
 	CMakeLists.txt pyproject.toml
 
-.PHONY: demo test bench setup sim test-c test-arm test-targets test-lint test-python clean
+.PHONY: demo test bench setup sim firmware test-c test-arm test-targets test-lint test-python clean
 
 demo: $(STAMPS)/package
 	$(BIN)/laban demo
@@ -228,3 +230,13 @@ test-python: $(STAMPS)/package sim
 
 clean:
 	rm -rf build out
+
+# --- the Arduino firmware (src/, examples/; docs/firmware.md) -------------------------
+# Built as the Arduino IDE builds sketches (arduino-builder, the Uno, -Os -flto), with
+# Debian's gcc-avr and arduino-core-avr. The main sketch is the last one printed.
+FIRMWARE_EXAMPLES := RawLogger Plotter CalibrationHelper LabanFirmware
+FIRMWARE_ELF := build/firmware/LabanFirmware/LabanFirmware.ino.elf
+
+firmware: $(STAMPS)/apt
+	@test -d /usr/share/arduino/hardware/arduino/avr || { echo "error: arduino-core-avr is missing: run 'make setup' as root (or sudo)" >&2; exit 1; }
+	tools/firmware.sh $(FIRMWARE_EXAMPLES)

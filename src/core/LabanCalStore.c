@@ -30,6 +30,15 @@ uint16_t LabanCalStoreCrc16(uint16_t crc, const uint8_t byte) {
     return crc;
 }
 
+uint16_t LabanCalStoreFingerprint(const LabanCalibrationSet *const set) {
+    uint16_t crc = LabanCalStoreCrc16(0xFFFFu, set->flags);
+    const uint8_t *const bytes = (const uint8_t *)set;
+    for (uint8_t i = 0; i < 4u * LABAN_CALIBRATION_FLOATS; i++) {
+        crc = LabanCalStoreCrc16(crc, bytes[i]);
+    }
+    return crc;
+}
+
 static uint16_t SlotAddress(const LabanCalStore *const store, const uint8_t slot) {
     return (uint16_t)(store->base + (slot != 0 ? LABAN_CALSTORE_SLOT_SIZE : 0u));
 }

@@ -140,6 +140,14 @@ void LabanCalStoreSave(LabanCalStore *store, const LabanCalibrationSet *set);
 /** Erases, waiting (about 7 ms on the AVR). */
 void LabanCalStoreErase(LabanCalStore *store);
 
+/**
+ * The set's fingerprint: CRC-16/CCITT-FALSE of its flags byte then its 38 floats as
+ * float32 little-endian (the record's offsets 4..156, LABAN_CALIBRATION_FLOATS'
+ * order). The board reports it after an upload and with its CAL line, so that a host
+ * checks what the board holds bit for bit (Python: binascii.crc_hqx(data, 0xFFFF)).
+ */
+uint16_t LabanCalStoreFingerprint(const LabanCalibrationSet *set);
+
 /** One byte into a CRC-16/CCITT-FALSE (start from 0xFFFF; "123456789" gives 0x29B1). */
 uint16_t LabanCalStoreCrc16(uint16_t crc, uint8_t byte);
 

@@ -7,6 +7,7 @@
 #include <stddef.h>
 
 #include "LabanConfig.h"
+#include "LabanText.h"
 
 /** Names, each ended by a NUL, in the order of the enums (commands from MODE). */
 static const char commandNames[] LABAN_FLASH = "MODE\0RATE\0OUT\0DECL\0CONF\0UNCAL\0HELP\0";
@@ -16,18 +17,6 @@ static const char calibrationPrefix[] LABAN_FLASH = "$LBCAL,";
 
 static char Lower(const char character) {
     return (character >= 'A' && character <= 'Z') ? (char)(character - 'A' + 'a') : character;
-}
-
-/** The index-th name of a NUL-separated flash list. */
-static const char *NameAt(const char *names, uint8_t index) {
-    while (index > 0) {
-        while (LABAN_FLASH_BYTE(names) != 0) {
-            names++;
-        }
-        names++;
-        index--;
-    }
-    return names;
 }
 
 /** Whether text[0..length) equals the flash name, ignoring case. */
@@ -44,7 +33,7 @@ static bool SameName(const char *const text, const uint8_t length, const char *c
 /** Index of text among a flash list of `count` names, or count. */
 static uint8_t FindName(const char *const text, const uint8_t length, const char *const names, const uint8_t count) {
     uint8_t index = 0;
-    while (index < count && !SameName(text, length, NameAt(names, index))) {
+    while (index < count && !SameName(text, length, LabanTextListItem(names, index))) {
         index++;
     }
     return index;
@@ -158,9 +147,9 @@ LabanMode LabanCommandMode(const char *const name, const uint8_t length) {
 }
 
 const char *LabanCommandModeName(const LabanMode mode) {
-    return NameAt(modeNames, (uint8_t)mode);
+    return LabanTextListItem(modeNames, (uint8_t)mode);
 }
 
 const char *LabanCommandNameText(const LabanCommandName name) {
-    return NameAt(commandNames, (uint8_t)(name - LABAN_COMMAND_MODE));
+    return LabanTextListItem(commandNames, (uint8_t)(name - LABAN_COMMAND_MODE));
 }

@@ -46,15 +46,16 @@ bool LabanQuaternionNormalise(const LabanQuaternion q, LabanQuaternion *const un
 }
 
 LabanEuler LabanQuaternionToEuler(const LabanQuaternion q) {
+    /* LabanAngle's atan2 (degrees, no libm: the same bits on the host and the AVR, and
+     * on the AVR no atan2, asin and their tables linked in); pitch = asin(s) written as
+     * atan2(s, sqrt((1 - s)(1 + s))), which keeps its precision near ±90°. */
     LabanEuler euler;
-    const float roll = LabanDegreesFromRadians(atan2f(2.0f * (q.w * q.x + q.y * q.z),
-                                                      1.0f - 2.0f * (q.x * q.x + q.y * q.y)));
+    const float roll = LabanAngleAtan2(2.0f * (q.w * q.x + q.y * q.z), 1.0f - 2.0f * (q.x * q.x + q.y * q.y));
     euler.roll = roll >= 180.0f ? roll - 360.0f : roll;
     float sinPitch = 2.0f * (q.w * q.y - q.x * q.z);
     sinPitch = sinPitch > 1.0f ? 1.0f : (sinPitch < -1.0f ? -1.0f : sinPitch);
-    euler.pitch = LabanDegreesFromRadians(asinf(sinPitch));
-    const float yaw = LabanDegreesFromRadians(atan2f(2.0f * (q.w * q.z + q.x * q.y),
-                                                     1.0f - 2.0f * (q.y * q.y + q.z * q.z)));
+    euler.pitch = LabanAngleAtan2(sinPitch, sqrtf((1.0f - sinPitch) * (1.0f + sinPitch)));
+    const float yaw = LabanAngleAtan2(2.0f * (q.w * q.z + q.x * q.y), 1.0f - 2.0f * (q.y * q.y + q.z * q.z));
     euler.heading = LabanWrap360(-yaw);
     return euler;
 }

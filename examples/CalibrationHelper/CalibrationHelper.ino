@@ -1,0 +1,28 @@
+/*
+ * CalibrationHelper: the board as PJRC's MotionCal expects it, for users of that
+ * program: `Raw:` lines of accelerometer, gyroscope and magnetometer at 115200 baud,
+ * 50 a second, in MotionCal's units (8192 per g, 16 per degree/s, 10 per microtesla).
+ * Turn the board slowly through every orientation until MotionCal's sphere is full.
+ *
+ * Laban's own calibration does not need this sketch: `laban calibrate --port PORT`
+ * talks to LabanFirmware, fits the gyroscope, accelerometer and magnetometer, and
+ * stores the result in the board's EEPROM ($LBCAL, docs/protocol.md). The commands
+ * work here too ($LBMODE,att switches to attitude lines).
+ * Wiring: SDA -> A4, SCL -> A5, VCC -> 5V, GND -> GND.
+ */
+#include <Wire.h>
+#include <Laban.h>
+
+LabanBoard board(Wire, Serial);
+
+void setup() {
+    LabanDeviceSettings settings;
+    LabanDeviceDefaults(&settings);
+    settings.mode = LABAN_MODE_MOTIONCAL;
+    settings.outputRate = 50;
+    board.begin(&settings);
+}
+
+void loop() {
+    board.poll();
+}

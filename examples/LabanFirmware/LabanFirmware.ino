@@ -1,0 +1,24 @@
+/*
+ * LabanFirmware: the Laban firmware for an Arduino Uno or Nano with an MPU6050 and a
+ * magnetometer (HMC5883L, its QMC5883L clone, or both on a GY-87).
+ *
+ * Wiring (Uno/Nano): SDA -> A4, SCL -> A5, VCC -> 5V (the GY-521/GY-271/GY-87 modules
+ * have their own 3.3 V regulator and pull-ups), GND -> GND, the MPU6050's AD0 to GND.
+ *
+ * Open the serial port at 115200 baud: the board prints a banner, what it found, and
+ * then roll, pitch and heading 100 times a second (docs/protocol.md in the Laban
+ * repository describes every line and command; send $LBHELP for the list). Calibrate
+ * with `laban calibrate`, which uploads the result into the board's EEPROM.
+ */
+#include <Wire.h>
+#include <Laban.h>
+
+LabanBoard board(Wire, Serial);
+
+void setup() {
+    board.begin();
+}
+
+void loop() {
+    board.poll();
+}

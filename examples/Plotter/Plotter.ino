@@ -1,0 +1,24 @@
+/*
+ * Plotter: roll, pitch and heading for the Arduino IDE's Serial Plotter
+ * (Tools > Serial Plotter, 115200 baud), 25 lines a second.
+ *
+ * The same firmware as LabanFirmware, started in its plotter mode: the commands
+ * still work (send $LBMODE,att from the Serial Monitor for the checksummed lines).
+ * Wiring: SDA -> A4, SCL -> A5, VCC -> 5V, GND -> GND.
+ */
+#include <Wire.h>
+#include <Laban.h>
+
+LabanBoard board(Wire, Serial);
+
+void setup() {
+    LabanDeviceSettings settings;
+    LabanDeviceDefaults(&settings);
+    settings.mode = LABAN_MODE_PLOT;
+    settings.outputRate = 25;  // lines per second; the estimator still runs at 200 Hz
+    board.begin(&settings);
+}
+
+void loop() {
+    board.poll();
+}

@@ -1,0 +1,524 @@
+/**
+ * @file LabanDevice.c
+ * @brief The firmware: boot, sampling, output (see LabanDevice.h; the protocol:
+ *        docs/protocol.md). Commands and the calibration upload: LabanDeviceInput.c.
+ *
+ * Text is in flash (LABAN_TEXT): on the Uno, RAM is 2 KB and every constant string
+ * elsewhere would be copied into it. Messages hold no commas after their code (the
+ * field separator).
+ */
+#include <math.h>
+#include <stddef.h>
+
+#include "LabanDeviceInternal.h"
+#include "LabanText.h"
+#include "LabanMath.h"
+#include "LabanQuaternion.h"
+#include "LabanVersion.h"
+
+#define MICROS_PER_SECOND 1000000UL
+/** Without an MPU6050 the boot is tried again this often, µs. */
+#define RETRY_MICROS 2000000UL
+/** FIFO packets read per poll at most (two per transfer: the Wire buffer holds 32 bytes). */
+#define PACKETS_PER_POLL 4
+/** A streamed line (attitude, raw, plotter, MotionCal) starts only with this much room to send. */
+#define LINE_ROOM 40
+/** The magnetometer's periods, µs, and how early it is asked before its next reading. */
+#define HMC_PERIOD_MICROS 13333UL
+#define QMC_PERIOD_MICROS 10000UL
+#define MAG_EARLY_MICROS 1500UL
+/** ATT flag: the gyroscope bias is still uncertain by more than this, °/s. */
+#define BIAS_SETTLED_DPS 0.1f
+
+static const LabanFilterSettings filterDefaults LABAN_FLASH = LABAN_FILTER_DEFAULTS;
+
+/* --- small helpers --------------------------------------------------------------- */
+
+static uint32_t Now(const LabanDevice *const device) {
+    return device->io->micros(device->io->context);
+}
+
+/** Whether `now` has reached `due` (wrap-around safe for spans under 35 minutes). */
+static bool Reached(const uint32_t now, const uint32_t due) {
+    return (int32_t)(now - due) >= 0;
+}
+
+float LabanDeviceSampleRate(const LabanDevice *const device) {
+    return LabanMpu6050SampleRate(device->settings.imu.dlpf, device->settings.imu.sampleRateDivider);
+}
+
+static float OutputRate(const LabanDevice *const device) {
+    return device->outDivider == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)device->outDivider;
+}
+
+void LabanDeviceSetOutputRate(LabanDevice *const device, const uint16_t rate) {
+    device->settings.outputRate = rate;
+    const float samples = rate == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)rate;
+    device->outDivider = rate == 0 ? 0 : samples < 1.5f ? 1 : samples > 255.0f ? 255 : (uint8_t)(samples + 0.5f);
+}
+
+void LabanDeviceComputeScales(LabanDevice *const device) {
+    device->accelScale = LABAN_STANDARD_GRAVITY / LabanMpu6050AccelSensitivity(device->settings.imu.accelRange);
+    device->gyroScale = LABAN_RADIANS_PER_DEGREE / LabanMpu6050GyroSensitivity(device->settings.imu.gyroRange);
+    device->magScale = LabanSensorsMagnetometerScale(&device->setup, &device->settings.hmc, &device->settings.qmc);
+    device->dt = 1.0f / LabanDeviceSampleRate(device);
+}
+
+/* --- estimator -------------------------------------------------------------------- */
+
+/** The estimator's settings: the defaults (from flash) with the calibration's declination. */
+static void FilterSettings(const LabanDevice *const device, LabanFilterSettings *const settings) {
+    uint8_t *const out = (uint8_t *)settings;
+    const uint8_t *const in = (const uint8_t *)&filterDefaults;
+    for (size_t index = 0; index < sizeof *settings; index++) {
+        out[index] = LABAN_FLASH_BYTE(in + index);
+    }
+    settings->declination = device->calibration.declinationDeg;
+}
+
+static void StartFilter(LabanDevice *const device) {
+    LabanFilterSettings settings;
+    FilterSettings(device, &settings);
+    LabanFilterInitialise(&device->filter, &settings);
+}
+
+void LabanDeviceUpdateDeclination(LabanDevice *const device) {
+    LabanFilterSettings settings;
+    FilterSettings(device, &settings);
+    LabanFilterSetSettings(&device->filter, &settings);
+}
+
+/* --- the capability and calibration lines ------------------------------------------- */
+
+void LabanDeviceCapabilityLine(LabanDevice *const device) {
+    const LabanDeviceSettings *const settings = &device->settings;
+    const LabanSensorSetup *const setup = &device->setup;
+    const LabanMagChip chip = setup->magChip;
+    LabanLine *const line = &device->line;
+    LabanLineBegin(line, LABAN_LINE_CAP);
+    LabanLineAppend(line, LABAN_TEXT(",fw=%S,imu=MPU6050@%X,mag=%S"), LABAN_TEXT(LABAN_VERSION),
+                    (unsigned)setup->imuAddress,
+                    LabanTextListItem(LABAN_TEXT("none\0HMC5883L\0HMC5883L-nordy\0QMC5883L"), (uint8_t)chip));
+    if (chip != LABAN_MAG_NONE) {
+        LabanLineAppend(line, LABAN_TEXT("@%X%S"), (unsigned)setup->magAddress,
+                        setup->magBypass ? LABAN_TEXT("-bypass") : LABAN_TEXT(""));
+    }
+    char axes[7];
+    for (uint8_t axis = 0; axis < 3; axis++) {
+        const int8_t value = settings->magAxes.axis[axis];
+        axes[2 * axis] = value < 0 ? '-' : '+';
+        axes[2 * axis + 1] = (char)('x' + (value < 0 ? -value : value) - 1);
+    }
+    axes[6] = '\0';
+    LabanLineAppend(line, LABAN_TEXT(",magaxes=%s"), axes);
+    LabanLineAppend(line,
+                    LABAN_TEXT(",acc=%ug,gyr=%udps,dlpf=%u,rate=%.1f,out=%.1f,magrate=%u,mode=%S,est=laban,cal=%S,"
+                               "calflags=%u,decl=%.2f,field=%.1f,baud=%U"),
+                    2u << (unsigned)settings->imu.accelRange, 250u << (unsigned)settings->imu.gyroRange,
+                    (unsigned)settings->imu.dlpf, (double)LabanDeviceSampleRate(device), (double)OutputRate(device),
+                    chip == LABAN_MAG_NONE ? 0u : chip == LABAN_MAG_QMC5883L ? 100u : 75u,
+                    LabanCommandModeName(device->mode),
+                    device->calibration.flags != 0 ? LABAN_TEXT("eeprom") : LABAN_TEXT("defaults"),
+                    (unsigned)device->calibration.flags, (double)device->calibration.declinationDeg,
+                    (double)device->calibration.fieldUt, settings->baud);
+    LabanLineEnd(line);
+}
+
+void LabanDeviceCalibrationLine(LabanDevice *const device) {
+    const LabanCalibrationSet *const set = &device->calibration;
+    const uint16_t fingerprint = LabanCalStoreFingerprint(set);
+    LabanLine *const line = &device->line;
+    LabanLineBegin(line, LABAN_LINE_CAL);
+    LabanLineAppend(line, LABAN_TEXT(",2,%u"), (unsigned)set->flags); /* the upload line's version 2 */
+    for (uint8_t index = 0; index < LABAN_CALIBRATION_NUMBERS; index++) {
+        LabanLineAppend(line, LABAN_TEXT(",%.6f"), (double)LabanCalibrationSetGetNumber(set, index));
+    }
+    /* Six decimals to read; the fingerprint to check the bits (LabanCalStoreFingerprint). */
+    LabanLineAppend(line, LABAN_TEXT(",crc=%X%X"), (unsigned)(fingerprint >> 8), (unsigned)(fingerprint & 0xFFu));
+    LabanLineEnd(line);
+}
+
+/* --- boot ------------------------------------------------------------------------- */
+
+void LabanDeviceBusMessage(LabanDevice *const device, const LabanLineType type) {
+    LABAN_DEVICE_PRINT(device, type,
+                       device->setup.lastResult == LABAN_I2C_TIMEOUT
+                           ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; check for a short and "
+                                        "the pull-ups; power-cycle the sensors")
+                           : LABAN_TEXT("bus,I2C transfer failed: check the wires and the pull-ups"));
+}
+
+static void ImuFailed(LabanDevice *const device, const LabanSensorsStatus status) {
+    const LabanSensorSetup *const setup = &device->setup;
+    if (status == LABAN_SENSORS_MISSING) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
+                           LABAN_TEXT("nompu,MPU6050 not answering at 0x68 or 0x69: check SDA=A4 SCL=A5 VCC GND "
+                                      "(AD0 low for 0x68); trying again every 2 s"));
+    } else if (status == LABAN_SENSORS_UNSUPPORTED) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
+                           LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X: not an MPU6050 register map "
+                                      "(fit an MPU6050 GY-521); trying again every 2 s"),
+                           (unsigned)setup->imuAddress, (unsigned)setup->whoAmI);
+    } else if (status == LABAN_SENSORS_VERIFY) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
+                           LABAN_TEXT("verify,MPU6050 register 0x%X reads 0x%X after writing 0x%X: check the "
+                                      "wiring and power; trying again every 2 s"),
+                           (unsigned)setup->verifyRegister, (unsigned)setup->verifyRead,
+                           (unsigned)setup->verifyWritten);
+    } else {
+        LabanDeviceBusMessage(device, LABAN_LINE_ERR);
+    }
+}
+
+/** Finds and sets up the magnetometer, and checks its data-ready bit works. */
+static void StartMagnetometer(LabanDevice *const device) {
+    const LabanDeviceIo *const io = device->io;
+    LabanSensorSetup *const setup = &device->setup;
+    LabanSensorsStatus status = LabanSensorsFindMagnetometer(&io->i2c, setup);
+    if (status == LABAN_SENSORS_OK) {
+        status = LabanSensorsConfigureMagnetometer(&io->i2c, setup, &device->settings.hmc, &device->settings.qmc);
+    }
+    if (status == LABAN_SENSORS_OK && setup->magChip == LABAN_MAG_HMC5883L) {
+        /* Continuous at 75 Hz: a reading within three periods, or its RDY bit is broken. */
+        io->delay(io->context, 50);
+        bool fresh = false;
+        status = LabanSensorsReadMagnetometer(&io->i2c, setup, device->magCounts, &fresh, &device->magValid);
+        if (status == LABAN_SENSORS_OK && !fresh) {
+            setup->magChip = LABAN_MAG_HMC5883L_NO_RDY;
+            LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+                               LABAN_TEXT("mag,HMC5883L look-alike at 0x1E never sets its data-ready bit (a DA5883?): "
+                                          "read on a 75 Hz timer instead"));
+        }
+    }
+    if (status == LABAN_SENSORS_OK) {
+        return;
+    }
+    if (setup->lookAlike == LABAN_LOOKALIKE_QMC5883P) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+                           LABAN_TEXT("mag,QMC5883P at 0x2C uses another register map that Laban does not drive: "
+                                      "roll and pitch only"));
+    } else if (setup->lookAlike == LABAN_LOOKALIKE_UNKNOWN_1E) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+                           LABAN_TEXT("badid,chip at 0x1E reads ID 0x%X%X%X not H43 (not an HMC5883L): roll and "
+                                      "pitch only"),
+                           (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
+    } else if (status == LABAN_SENSORS_MISSING) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+                           LABAN_TEXT("nomag,no magnetometer at 0x1E (HMC5883L) or 0x0D (QMC5883L) nor behind the "
+                                      "MPU6050 (GY-87): roll and pitch only; check its SDA SCL and VCC"));
+    } else {
+        LabanDeviceBusMessage(device, LABAN_LINE_WARN);
+    }
+    setup->magChip = LABAN_MAG_NONE;
+}
+
+/** Finds and sets up the sensors; false (and an ERR line) without a usable MPU6050. */
+static bool StartSensors(LabanDevice *const device) {
+    const LabanDeviceIo *const io = device->io;
+    LabanSensorSetup *const setup = &device->setup;
+    LabanSensorsClear(setup);
+    LabanSensorsStatus status = LabanSensorsFindImu(&io->i2c, setup);
+    if (status == LABAN_SENSORS_OK) {
+        io->delay(io->context, 100); /* the MPU6050's reset takes up to 100 ms */
+        status = LabanSensorsConfigureImu(&io->i2c, setup, &device->settings.imu);
+    }
+    if (status != LABAN_SENSORS_OK) {
+        ImuFailed(device, status);
+        device->retryDue = Now(device) + RETRY_MICROS;
+        return false;
+    }
+    if (LabanMpu6050GetSupport(setup->imuChip) != LABAN_MPU6050_SUPPORT_FULL) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+                           LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X (not an MPU6050 but the same "
+                                      "registers): used as an MPU6050"),
+                           (unsigned)setup->imuAddress, (unsigned)setup->whoAmI);
+    }
+    StartMagnetometer(device);
+    LabanDeviceComputeScales(device);
+    LabanDeviceSetOutputRate(device, device->settings.outputRate);
+    StartFilter(device);
+    LabanSensorsResetFifo(&io->i2c, setup);
+    const uint32_t now = Now(device);
+    device->lastDrain = now;
+    device->magDue = now;
+    device->statDue = now + MICROS_PER_SECOND;
+    return true;
+}
+
+static void LoadCalibration(LabanDevice *const device) {
+    LabanCalStoreInitialise(&device->store, &device->io->eeprom, device->settings.eepromBase);
+    device->storeStatus = LabanCalStoreLoad(&device->store, &device->calibration).status;
+    switch (device->storeStatus) {
+    case LABAN_CALSTORE_LOADED:
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("eeprom,calibration loaded from EEPROM"));
+        break;
+    case LABAN_CALSTORE_EMPTY:
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+                           LABAN_TEXT("eeprom,no calibration in EEPROM: uncalibrated (upload one: laban calibrate)"));
+        break;
+    default:
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+                           LABAN_TEXT("eeprom,calibration in EEPROM damaged or of another version: uncalibrated; "
+                                      "upload it again"));
+        break;
+    }
+}
+
+void LabanDeviceDefaults(LabanDeviceSettings *const settings) {
+    settings->imu = LabanMpu6050DefaultSettings;
+    settings->hmc = LabanHmc5883lDefaultSettings;
+    settings->qmc = LabanQmc5883lDefaultSettings;
+    settings->magAxes = LabanAxisMapIdentity;
+    settings->mode = LABAN_MODE_ATTITUDE;
+    settings->outputRate = 100;
+    settings->baud = 115200UL;
+    settings->eepromBase = 0;
+}
+
+void LabanDeviceBegin(LabanDevice *const device, const LabanDeviceIo *const io,
+                      const LabanDeviceSettings *const settings, const LabanResetCause cause) {
+    uint8_t *const bytes = (uint8_t *)device;
+    for (size_t index = 0; index < sizeof *device; index++) {
+        bytes[index] = 0;
+    }
+    device->io = io;
+    device->settings = *settings;
+    device->mode = settings->mode;
+    LabanLineInitialise(&device->line, io->write, io->context);
+    LabanCommandReaderClear(&device->input.command);
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_HELLO, LABAN_TEXT("Laban,%S,%S"), LABAN_TEXT(LABAN_VERSION),
+                       LabanTextListItem(LABAN_TEXT("unknown\0power\0external\0watchdog\0brownout"), (uint8_t)cause));
+    LoadCalibration(device);
+    device->imuReady = StartSensors(device);
+    LabanDeviceCapabilityLine(device);
+}
+
+/* --- sampling --------------------------------------------------------------------- */
+
+static void ScaleCounts(const int16_t *counts, float scale, float *out);
+
+/** The last magnetometer reading in the body frame, µT, uncalibrated. */
+static LabanVector3 FieldInBody(const LabanDevice *const device) {
+    LabanVector3 chip;
+    ScaleCounts(device->magCounts, device->magScale, &chip.x);
+    LabanAxisMapToBodyMany(&device->settings.magAxes, &chip.x, 1, &chip.x);
+    return chip;
+}
+
+/** Whether a streamed line fits in the transmit buffer now; counts it late otherwise. */
+static bool StreamRoom(LabanDevice *const device) {
+    if (device->io->writable(device->io->context) >= LINE_ROOM) {
+        return true;
+    }
+    device->counters.late++;
+    return false;
+}
+
+static void RawLine(LabanDevice *const device, const LabanMpu6050Raw *const raw, const bool withField) {
+    LabanLine *const line = &device->line;
+    LabanLineBegin(line, LABAN_LINE_RAW);
+    LabanLineAppend(line, LABAN_TEXT(",%U,%d,%d,%d,%d,%d,%d,%d"), device->sample, raw->accel[0], raw->accel[1],
+                    raw->accel[2], raw->temperature, raw->gyro[0], raw->gyro[1], raw->gyro[2]);
+    if (withField) {
+        LabanLineAppend(line, LABAN_TEXT(",%d,%d,%d"), device->magCounts[0], device->magCounts[1],
+                        device->magCounts[2]);
+    } else {
+        LabanLineAppend(line, LABAN_TEXT(",,,"));
+    }
+    LabanLineEnd(line);
+}
+
+static void AttitudeLine(LabanDevice *const device) {
+    const LabanEuler euler = LabanQuaternionToEuler(LabanFilterGetQuaternion(&device->filter));
+    const bool hasMag = device->setup.magChip != LABAN_MAG_NONE;
+    if (device->mode == LABAN_MODE_PLOT) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_PLAIN,
+                           hasMag ? LABAN_TEXT("roll:%.2f,pitch:%.2f,heading:%.2f") : LABAN_TEXT("roll:%.2f,pitch:%.2f"),
+                           (double)euler.roll, (double)euler.pitch, (double)euler.heading);
+        return;
+    }
+    const LabanFilterDiagnostics diagnostics = LabanFilterGetDiagnostics(&device->filter);
+    const unsigned flags = (LabanFilterFieldUsed(&device->filter) ? 1u : 0u) | (diagnostics.still ? 2u : 0u) |
+                           (diagnostics.biasUncertainty > BIAS_SETTLED_DPS ? 4u : 0u);
+    LabanLine *const line = &device->line;
+    LabanLineBegin(line, LABAN_LINE_ATT);
+    LabanLineAppend(line, LABAN_TEXT(",%U,%.2f,%.2f,"), device->sample, (double)euler.roll, (double)euler.pitch);
+    if (hasMag) {
+        LabanLineAppend(line, LABAN_TEXT("%.2f"), (double)euler.heading);
+    }
+    LabanLineAppend(line, LABAN_TEXT(",%u"), flags);
+    LabanLineEnd(line);
+}
+
+/** PJRC MotionCal's `Raw:` line: 8192 per g, 16 per °/s, 10 per µT, uncalibrated, body frame. */
+static void MotionCalLine(LabanDevice *const device, const LabanMpu6050Raw *const raw) {
+    const LabanVector3 field = FieldInBody(device); /* zero without a magnetometer (scale 0) */
+    const float scales[2] = {8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale,
+                             16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale};
+    const int16_t *const counts[2] = {raw->accel, raw->gyro};
+    LabanLine *const line = &device->line;
+    LabanLineBegin(line, LABAN_LINE_PLAIN);
+    LabanLineAppend(line, LABAN_TEXT("Raw:"));
+    for (uint8_t index = 0; index < 9; index++) {
+        const float value = index < 6 ? (float)counts[index / 3][index % 3] * scales[index / 3]
+                                      : (&field.x)[index - 6] * 10.0f;
+        LabanLineAppend(line, index == 0 ? LABAN_TEXT("%.0f") : LABAN_TEXT(",%.0f"), (double)value);
+    }
+    LabanLineEnd(line);
+}
+
+/** Counts times a scale, per axis, into out[3]. */
+static void ScaleCounts(const int16_t *const counts, const float scale, float *const out) {
+    for (uint8_t axis = 0; axis < 3; axis++) {
+        out[axis] = (float)counts[axis] * scale;
+    }
+}
+
+/** One FIFO packet: decode, calibrate, fuse, and the mode's output. */
+static void ProcessSample(LabanDevice *const device, const uint8_t *const packet) {
+    const LabanCalibrationSet *const calibration = &device->calibration;
+    const LabanMpu6050Raw raw = LabanMpu6050ParseBurst(packet);
+    /* Body frame, calibrated: gyroscope, accelerometer, field (NaN without a new one). */
+    LabanVector3 readings[3];
+    ScaleCounts(raw.gyro, device->gyroScale, &readings[0].x);
+    LabanCalibrationApplyMany(&calibration->gyroscope, &readings[0].x, 1, &readings[0].x);
+    ScaleCounts(raw.accel, device->accelScale, &readings[1].x);
+    LabanCalibrationApplyMany(&calibration->accelerometer, &readings[1].x, 1, &readings[1].x);
+    const bool withField = device->magFresh;
+    readings[2] = LabanVector3Make(NAN, NAN, NAN);
+    if (withField && device->magValid) {
+        readings[2] = FieldInBody(device);
+        LabanCalibrationApplyMany(&calibration->magnetometer, &readings[2].x, 1, &readings[2].x);
+        device->counters.magUsed++;
+    }
+    device->magFresh = false;
+    LabanFilterUpdate(&device->filter, &readings[0], &readings[1], &readings[2], device->dt);
+    device->sample++;
+
+    const LabanMode mode = device->mode;
+    if (mode == LABAN_MODE_RAW && StreamRoom(device)) {
+        RawLine(device, &raw, withField);
+    }
+    if (mode == LABAN_MODE_QUIET || device->outDivider == 0 || ++device->outCount < device->outDivider) {
+        return;
+    }
+    device->outCount = 0;
+    if (!StreamRoom(device)) {
+        return;
+    }
+    if (mode == LABAN_MODE_MOTIONCAL) {
+        MotionCalLine(device, &raw);
+    } else {
+        AttitudeLine(device);
+    }
+}
+
+static void ServeMagnetometer(LabanDevice *const device, const uint32_t now) {
+    const LabanMagChip chip = device->setup.magChip;
+    if (chip == LABAN_MAG_NONE || device->magFresh || !Reached(now, device->magDue)) {
+        return;
+    }
+    bool fresh = false;
+    if (LabanSensorsReadMagnetometer(&device->io->i2c, &device->setup, device->magCounts, &fresh,
+                                     &device->magValid) != LABAN_SENSORS_OK) {
+        device->counters.busErrors++;
+        return;
+    }
+    if (!fresh) {
+        return; /* asked early: again at the next poll */
+    }
+    device->magFresh = true;
+    const uint32_t period = chip == LABAN_MAG_QMC5883L ? QMC_PERIOD_MICROS : HMC_PERIOD_MICROS;
+    device->magDue = now + (chip == LABAN_MAG_HMC5883L_NO_RDY ? period : period - MAG_EARLY_MICROS);
+}
+
+static void FifoOverflowed(LabanDevice *const device, const uint32_t now) {
+    /* What the FIFO held and what came while it was full are lost: estimated from the
+     * time since it was last read, on the sample clock. */
+    const float elapsed = (float)(now - device->lastDrain) * 1e-6f;
+    const uint32_t lost = (uint32_t)(elapsed / device->dt + 0.5f);
+    device->counters.fifoOverflows++;
+    device->counters.lost += lost;
+    device->sample += lost;
+    if (LabanSensorsResetFifo(&device->io->i2c, &device->setup) != LABAN_SENSORS_OK) {
+        device->counters.busErrors++;
+    }
+    device->lastDrain = now;
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+                       LABAN_TEXT("fifo,MPU6050 FIFO overflowed (the loop was too slow): about %U samples lost"),
+                       lost);
+}
+
+/** Reads and fuses what the FIFO holds (at most PACKETS_PER_POLL); whether there was work. */
+static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
+    uint16_t count = 0;
+    bool overflow = false;
+    if (LabanSensorsFifoCount(&device->io->i2c, &device->setup, &count, &overflow) != LABAN_SENSORS_OK) {
+        device->counters.busErrors++;
+        return false;
+    }
+    if (overflow) {
+        FifoOverflowed(device, now);
+        return true;
+    }
+    uint16_t packets = count / LABAN_SENSORS_PACKET_LENGTH;
+    if (packets == 0) {
+        return false;
+    }
+    if (packets > PACKETS_PER_POLL) {
+        packets = PACKETS_PER_POLL;
+    }
+    device->lastDrain = now;
+    while (packets > 0) {
+        const uint8_t batch = packets >= 2 ? 2 : 1;
+        uint8_t data[2 * LABAN_SENSORS_PACKET_LENGTH];
+        if (LabanSensorsReadFifo(&device->io->i2c, &device->setup, data, batch) != LABAN_SENSORS_OK) {
+            device->counters.busErrors++;
+            return true;
+        }
+        for (uint8_t index = 0; index < batch; index++) {
+            ProcessSample(device, &data[index * LABAN_SENSORS_PACKET_LENGTH]);
+        }
+        packets -= batch;
+    }
+    return true;
+}
+
+static void ServeStat(LabanDevice *const device, const uint32_t now) {
+    if (!Reached(now, device->statDue)) {
+        return;
+    }
+    device->statDue += MICROS_PER_SECOND;
+    if (Reached(now, device->statDue)) {
+        device->statDue = now + MICROS_PER_SECOND; /* after a long stall: no catching up */
+    }
+    const LabanDeviceCounters *const counters = &device->counters;
+    const uint32_t load = device->busy / (MICROS_PER_SECOND / 100u);
+    if (device->mode == LABAN_MODE_ATTITUDE || device->mode == LABAN_MODE_RAW) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_STAT, LABAN_TEXT("fifo=%u,lost=%U,late=%u,bus=%u,mag=%u,load=%u"),
+                           counters->fifoOverflows, counters->lost, counters->late, counters->busErrors,
+                           (unsigned)counters->magUsed, (unsigned)(load > 100u ? 100u : load));
+    }
+    device->counters.magUsed = 0;
+    device->busy = 0;
+}
+
+void LabanDevicePoll(LabanDevice *const device) {
+    const uint32_t start = Now(device);
+    LabanDeviceServeInput(device);
+    if (!device->imuReady) {
+        if (Reached(start, device->retryDue)) {
+            device->imuReady = StartSensors(device);
+            if (device->imuReady) {
+                LabanDeviceCapabilityLine(device);
+            }
+        }
+        return;
+    }
+    ServeMagnetometer(device, start);
+    const bool worked = ServeFifo(device, start);
+    ServeStat(device, start);
+    if (worked) {
+        device->busy += Now(device) - start;
+    }
+}

@@ -1,0 +1,270 @@
+/**
+ * @file LabanDeviceInput.c
+ * @brief The firmware's serial input: commands, the calibration upload, and the
+ *        EEPROM writes they start (docs/protocol.md).
+ */
+#include <stddef.h>
+
+#include "LabanDeviceInternal.h"
+#include "LabanText.h"
+#include "LabanNumber.h"
+
+/** The `$LBCAL` line is acknowledged every this many characters. */
+#define ACK_CHARACTERS 32
+/** Fusion rates $LBRATE accepts, Hz. */
+#define RATE_MIN 4.0f
+#define RATE_MAX 500.0f
+/** Characters taken from the serial port per poll at most (the rest wait in its buffer). */
+#define CHARACTERS_PER_POLL 64
+
+/** Answer names of what an EEPROM save completes: `OK,<name>,...`. */
+typedef enum { SAVED_CALIBRATION = 0, SAVED_DECLINATION, SAVED_ERASE } Saved;
+
+static void Busy(LabanDevice *const device) {
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("busy,still writing the EEPROM: send it again in a second"));
+}
+
+static void StartSave(LabanDevice *const device, const Saved saved) {
+    LabanCalStoreBeginSave(&device->store, &device->calibration);
+    device->saving = true;
+    device->savedCommand = (uint8_t)saved;
+}
+
+/** One EEPROM byte per poll at most; the answer when the record is complete. */
+static void ServeSave(LabanDevice *const device) {
+    if (!device->saving || !LabanCalStoreStep(&device->store)) {
+        return;
+    }
+    device->saving = false;
+    if (device->savedCommand == SAVED_ERASE) {
+        device->storeStatus = LABAN_CALSTORE_EMPTY;
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("uncal"));
+        return;
+    }
+    device->storeStatus = LABAN_CALSTORE_LOADED;
+    if (device->savedCommand == SAVED_DECLINATION) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("decl,%.2f"), (double)device->calibration.declinationDeg);
+    } else {
+        const uint16_t fingerprint = LabanCalStoreFingerprint(&device->calibration);
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("cal,%u,crc=%X%X"), (unsigned)device->calibration.flags,
+                           (unsigned)(fingerprint >> 8), (unsigned)(fingerprint & 0xFFu));
+    }
+}
+
+/** The command's argument as a number within [low, high]; an ERR line naming the range otherwise. */
+static bool Argument(LabanDevice *const device, const LabanCommand *const command, const float low, const float high,
+                     float *const value) {
+    if (command->argumentLength > 0 && LabanNumberParse(command->argument, command->argumentLength, value) &&
+        *value >= low && *value <= high) {
+        return true;
+    }
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("range,%S must be a number from %.1f to %.1f"),
+                       LabanCommandNameText(command->name), (double)low, (double)high);
+    return false;
+}
+
+static void CommandMode(LabanDevice *const device, const LabanCommand *const command) {
+    const LabanMode mode = LabanCommandMode(command->argument, command->argumentLength);
+    if (mode == LABAN_MODE_COUNT) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("range,MODE must be att raw plot motioncal or quiet"));
+        return;
+    }
+    device->mode = mode;
+    device->outCount = 0;
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("mode,%S"), LabanCommandModeName(mode));
+}
+
+static void CommandRate(LabanDevice *const device, const LabanCommand *const command) {
+    float rate = 0.0f;
+    if (!device->imuReady) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("nompu,no MPU6050: the rate cannot be set"));
+        return;
+    }
+    if (!Argument(device, command, RATE_MIN, RATE_MAX, &rate)) {
+        return;
+    }
+    const uint8_t divider = LabanMpu6050SampleRateDivider(device->settings.imu.dlpf, rate);
+    if (LabanSensorsSetDivider(&device->io->i2c, &device->setup, divider) != LABAN_SENSORS_OK) {
+        LabanDeviceBusMessage(device, LABAN_LINE_ERR);
+        return;
+    }
+    device->settings.imu.sampleRateDivider = divider;
+    LabanDeviceComputeScales(device);
+    LabanDeviceSetOutputRate(device, device->settings.outputRate);
+    device->lastDrain = device->io->micros(device->io->context);
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("rate,%.1f"), (double)LabanDeviceSampleRate(device));
+}
+
+static void CommandOut(LabanDevice *const device, const LabanCommand *const command) {
+    float rate = 0.0f;
+    if (!Argument(device, command, 0.0f, LabanDeviceSampleRate(device), &rate)) {
+        return;
+    }
+    LabanDeviceSetOutputRate(device, (uint16_t)(rate + 0.5f));
+    device->outCount = 0;
+    const float actual = device->outDivider == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)device->outDivider;
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("out,%.1f"), (double)actual);
+}
+
+static void CommandDeclination(LabanDevice *const device, const LabanCommand *const command) {
+    float degrees = 0.0f;
+    if (!Argument(device, command, -180.0f, 180.0f, &degrees)) {
+        return;
+    }
+    device->calibration.declinationDeg = degrees;
+    device->calibration.flags |= LABAN_CALIBRATION_DECLINATION;
+    LabanDeviceUpdateDeclination(device);
+    StartSave(device, SAVED_DECLINATION); /* answered when stored */
+}
+
+static void CommandHelp(LabanDevice *const device) {
+    static const char lines[] LABAN_FLASH = "MODE att|raw|plot|motioncal|quiet: output mode\0"
+                                            "RATE Hz: fusion rate 4 to 500\0"
+                                            "OUT Hz: attitude lines per second (0: none)\0"
+                                            "DECL degrees: declination east positive (stored)\0"
+                                            "CONF: capability and calibration lines\0"
+                                            "CAL 2 flags and 35 numbers then its checksum: calibration upload "
+                                            "(ACK every 32 characters)\0"
+                                            "UNCAL: forget the stored calibration\0";
+    for (uint8_t index = 0; index < 7; index++) {
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("help,$LB%S"), LabanTextListItem(lines, index));
+    }
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("help"));
+}
+
+static void Execute(LabanDevice *const device, const LabanCommand *const command) {
+    if ((command->name == LABAN_COMMAND_DECL || command->name == LABAN_COMMAND_UNCAL) && device->saving) {
+        Busy(device);
+        return;
+    }
+    switch (command->name) {
+    case LABAN_COMMAND_EMPTY:
+        break;
+    case LABAN_COMMAND_MODE:
+        CommandMode(device, command);
+        break;
+    case LABAN_COMMAND_RATE:
+        CommandRate(device, command);
+        break;
+    case LABAN_COMMAND_OUT:
+        CommandOut(device, command);
+        break;
+    case LABAN_COMMAND_DECL:
+        CommandDeclination(device, command);
+        break;
+    case LABAN_COMMAND_CONF:
+        LabanDeviceCapabilityLine(device);
+        LabanDeviceCalibrationLine(device);
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("conf"));
+        break;
+    case LABAN_COMMAND_UNCAL:
+        LabanCalibrationSetDefaults(&device->calibration);
+        LabanDeviceUpdateDeclination(device);
+        LabanCalStoreBeginErase(&device->store);
+        device->saving = true;
+        device->savedCommand = (uint8_t)SAVED_ERASE; /* answered when erased */
+        break;
+    case LABAN_COMMAND_HELP:
+        CommandHelp(device);
+        break;
+    case LABAN_COMMAND_BAD_CHECKSUM:
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,command checksum does not match: ignored"));
+        break;
+    default:
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: send $LBHELP for the list"));
+        break;
+    }
+}
+
+/** Names of LabanCalTextError, in its order, for the ERR line. */
+static const char calTextErrors[] LABAN_FLASH =
+    "none\0start\0version\0flags\0number\0not finite\0field too long\0too few fields\0too many fields\0"
+    "bad character\0no checksum\0checksum\0out of range\0impossible matrix\0";
+
+/** Back to collecting commands. */
+static void EndCalibration(LabanDevice *const device) {
+    device->inCalibration = false;
+    LabanCommandReaderClear(&device->input.command);
+}
+
+static void CalibrationCharacter(LabanDevice *const device, const char character) {
+    LabanCalText *const parser = &device->input.calibrationText;
+    if (device->calibrationFailed) {
+        if (character == '\n') {
+            EndCalibration(device);
+        }
+        return;
+    }
+    const LabanCalTextStatus status = LabanCalTextPush(parser, character);
+    if (status == LABAN_CALTEXT_MORE) {
+        const uint16_t taken = LabanCalTextGetTaken(parser);
+        if ((uint16_t)(taken - device->acked) >= ACK_CHARACTERS) {
+            device->acked = taken;
+            LABAN_DEVICE_PRINT(device, LABAN_LINE_ACK, LABAN_TEXT("%u"), taken);
+        }
+        return;
+    }
+    if (status == LABAN_CALTEXT_DONE) {
+        device->calibration = *LabanCalTextGetSet(parser);
+        LabanDeviceUpdateDeclination(device);
+        EndCalibration(device);
+        StartSave(device, SAVED_CALIBRATION); /* answered when stored */
+        return;
+    }
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("cal,calibration refused (nothing changed): %S at field %u"),
+                       LabanTextListItem(calTextErrors, (uint8_t)LabanCalTextGetError(parser)), (unsigned)LabanCalTextGetErrorField(parser));
+    device->calibrationFailed = true;
+    if (character == '\n') {
+        EndCalibration(device);
+    }
+}
+
+/** A `$LBCAL,` line began: the rest goes to the parser as it arrives. */
+static void BeginCalibration(LabanDevice *const device) {
+    device->inCalibration = true;
+    device->acked = 0;
+    if (device->saving) {
+        Busy(device);
+        device->calibrationFailed = true; /* the rest of the line is swallowed */
+        return;
+    }
+    device->calibrationFailed = false;
+    /* The reader and the parser share their memory: the prefix is copied out first. */
+    char prefix[LABAN_COMMAND_LENGTH];
+    const uint8_t length = device->input.command.length;
+    for (uint8_t index = 0; index < length; index++) {
+        prefix[index] = device->input.command.text[index];
+    }
+    LabanCalTextBegin(&device->input.calibrationText);
+    for (uint8_t index = 0; index < length; index++) {
+        CalibrationCharacter(device, prefix[index]);
+    }
+}
+
+void LabanDeviceServeInput(LabanDevice *const device) {
+    const LabanDeviceIo *const io = device->io;
+    for (uint8_t budget = CHARACTERS_PER_POLL; budget > 0; budget--) {
+        const int16_t received = io->read(io->context);
+        if (received < 0) {
+            break;
+        }
+        const char character = (char)received;
+        if (device->inCalibration) {
+            CalibrationCharacter(device, character);
+            continue;
+        }
+        LabanCommandReader *const reader = &device->input.command;
+        const LabanCommandInput input = LabanCommandPush(reader, character);
+        if (input == LABAN_COMMAND_LINE) {
+            const LabanCommand command = LabanCommandParse(reader->text, reader->length);
+            Execute(device, &command);
+            LabanCommandReaderClear(reader);
+        } else if (input == LABAN_COMMAND_TOO_LONG) {
+            LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,command longer than 63 characters: ignored"));
+            LabanCommandReaderClear(reader);
+        } else if (input == LABAN_COMMAND_CALIBRATION) {
+            BeginCalibration(device);
+        }
+    }
+    ServeSave(device);
+}

@@ -1,0 +1,47 @@
+/**
+ * @file LabanDeviceInternal.h
+ * @brief What the firmware's two source files share (LabanDevice.c: boot, sampling,
+ *        output; LabanDeviceInput.c: commands and the calibration upload). Not public.
+ */
+#ifndef LABAN_DEVICE_INTERNAL_H
+#define LABAN_DEVICE_INTERNAL_H
+
+#include "LabanConfig.h"
+#include "LabanDevice.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** A whole line (LabanLinePrint on the device's line). */
+#define LABAN_DEVICE_PRINT(device, type, ...) LabanLinePrint(&(device)->line, (type), __VA_ARGS__)
+
+/** Fusion rate from the MPU6050 settings, Hz. */
+float LabanDeviceSampleRate(const LabanDevice *device);
+
+/** Output lines every outDivider samples for `rate` lines per second (0: none). */
+void LabanDeviceSetOutputRate(LabanDevice *device, uint16_t rate);
+
+/** The estimator takes the calibration's declination (state kept). */
+void LabanDeviceUpdateDeclination(LabanDevice *device);
+
+/** Recomputes the count scales and dt after a settings change. */
+void LabanDeviceComputeScales(LabanDevice *device);
+
+/** The CAP line. */
+void LabanDeviceCapabilityLine(LabanDevice *device);
+
+/** The CAL line: the calibration in use in the upload's own form. */
+void LabanDeviceCalibrationLine(LabanDevice *device);
+
+/** An ERR (or WARN) line for a failed bus transfer: a timeout is a stuck bus. */
+void LabanDeviceBusMessage(LabanDevice *device, LabanLineType type);
+
+/** Serves the serial input (commands, the calibration upload) and the EEPROM writer. */
+void LabanDeviceServeInput(LabanDevice *device);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
