@@ -6,7 +6,13 @@
 # Uno and against the firmware's budget (75 % of 32 KB flash, 75 % of 2 KB SRAM with the
 # measured peak stack counted; docs/firmware.md).
 #
-#   tools/firmware.sh [--quiet] SKETCH...     # SKETCH: a folder under examples/
+#   tools/firmware.sh [--quiet] [--ide] SKETCH...     # SKETCH: a folder under examples/
+#
+# Laban's build adds two avr-gcc options the IDE does not pass (a library cannot set
+# them): -mcall-prologues (functions save and restore registers through shared code)
+# and -mrelax (the linker shortens calls and jumps that reach). Together they save
+# about 2 kB of flash at a few cycles per call. --ide builds exactly as the IDE does,
+# to see what a user who builds the example there gets.
 #
 # Exit status 1 when a sketch fails to build, has a warning in Laban's own sources, or
 # does not fit the Uno (32,256 B flash, 2,048 B SRAM). The budget is reported, not
@@ -15,8 +21,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 quiet=false
-if [[ "${1:-}" == "--quiet" ]]; then quiet=true; shift; fi
-[[ $# -gt 0 ]] || { echo "usage: tools/firmware.sh [--quiet] SKETCH..." >&2; exit 2; }
+size_flags="-mcall-prologues -mrelax"
+build_root=build/firmware
+while [[ "${1:-}" == --* ]]; do
+  case "$1" in
+    --quiet) quiet=true ;;
+    --ide) size_flags=""; build_root=build/firmware-ide ;;
+    *) echo "usage: tools/firmware.sh [--quiet] [--ide] SKETCH..." >&2; exit 2 ;;
+  esac
+  shift
+done
+[[ $# -gt 0 ]] || { echo "usage: tools/firmware.sh [--quiet] [--ide] SKETCH..." >&2; exit 2; }
 
 hardware=/usr/share/arduino/hardware
 builder_platform=/usr/share/arduino-builder
@@ -42,15 +57,15 @@ status=0
 for sketch in "$@"; do
   source="examples/$sketch/$sketch.ino"
   [[ -f "$source" ]] || { echo "error: no sketch $source" >&2; exit 2; }
-  out="build/firmware/$sketch"
+  out="$build_root/$sketch"
   mkdir -p "$out"
   log="$out/build.log"
   # The link may exceed the Uno so that the size is known; it is checked below.
   if ! arduino-builder -hardware "$hardware" -hardware "$builder_platform" -tools "$builder_platform" \
       -libraries "$PWD/$libraries" -fqbn arduino:avr:uno -ide-version 10819 -warnings all \
       -build-path "$PWD/$out" \
-      -prefs compiler.cpp.extra_flags=-DDECIMAL_DIG=9 \
-      -prefs "compiler.c.elf.extra_flags=-Wl,--defsym=__TEXT_REGION_LENGTH__=128K -Wl,-Map=$PWD/$out/$sketch.map" \
+      -prefs "compiler.cpp.extra_flags=-DDECIMAL_DIG=9 $size_flags" -prefs "compiler.c.extra_flags=$size_flags" \
+      -prefs "compiler.c.elf.extra_flags=$size_flags -Wl,--defsym=__TEXT_REGION_LENGTH__=128K -Wl,-Map=$PWD/$out/$sketch.map" \
       -prefs upload.maximum_size=131072 \
       -compile "$source" >"$log" 2>&1; then
     cat "$log" >&2

@@ -337,9 +337,7 @@ static void AttitudeLine(LabanDevice *const device) {
                            (double)euler.roll, (double)euler.pitch, (double)euler.heading);
         return;
     }
-    const LabanFilterDiagnostics diagnostics = LabanFilterGetDiagnostics(&device->filter);
-    const unsigned flags = (LabanFilterFieldUsed(&device->filter) ? 1u : 0u) | (diagnostics.still ? 2u : 0u) |
-                           (diagnostics.biasUncertainty > BIAS_SETTLED_DPS ? 4u : 0u);
+    const unsigned flags = LabanFilterGetStatus(&device->filter, BIAS_SETTLED_DPS);
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_ATT);
     LabanLineAppend(line, LABAN_TEXT(",%U,%.2f,%.2f,"), device->sample, (double)euler.roll, (double)euler.pitch);

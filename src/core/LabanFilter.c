@@ -474,6 +474,13 @@ LabanQuaternion LabanFilterGetStrapdown(const LabanFilter *const filter) {
 
 bool LabanFilterFieldUsed(const LabanFilter *const filter) { return filter->fieldSeen && !filter->magDisturbed; }
 
+uint8_t LabanFilterGetStatus(const LabanFilter *const filter, const float settledDps) {
+    const float settled = LabanRadiansFromDegrees(settledDps);
+    return (uint8_t)((LabanFilterFieldUsed(filter) ? LABAN_FILTER_STATUS_FIELD_USED : 0u) |
+                     (LabanStillnessIsStill(&filter->rest) ? LABAN_FILTER_STATUS_STILL : 0u) |
+                     (filter->biasVariance > settled * settled ? LABAN_FILTER_STATUS_BIAS_UNSETTLED : 0u));
+}
+
 LabanFilterDiagnostics LabanFilterGetDiagnostics(const LabanFilter *const filter) {
     LabanFilterDiagnostics diagnostics;
     diagnostics.initialised = filter->initialised;

@@ -248,6 +248,14 @@ LabanQuaternion LabanFilterGetStrapdown(const LabanFilter *filter);
 /** True when the last correction used a field (proven or forming, not disturbed). */
 bool LabanFilterFieldUsed(const LabanFilter *filter);
 
+/** LabanFilterGetStatus's bits. */
+#define LABAN_FILTER_STATUS_FIELD_USED 0x01u     /**< LabanFilterFieldUsed */
+#define LABAN_FILTER_STATUS_STILL 0x02u          /**< at rest (the diagnostics' `still`) */
+#define LABAN_FILTER_STATUS_BIAS_UNSETTLED 0x04u /**< the bias's uncertainty above `settledDps` */
+
+/** The state in a few bits, cheaply (no square root: the firmware's ATT flags); `settledDps`, °/s. */
+uint8_t LabanFilterGetStatus(const LabanFilter *filter, float settledDps);
+
 /** Diagnostics of the state. */
 LabanFilterDiagnostics LabanFilterGetDiagnostics(const LabanFilter *filter);
 

@@ -56,7 +56,9 @@ LabanEuler LabanQuaternionToEuler(const LabanQuaternion q) {
     sinPitch = sinPitch > 1.0f ? 1.0f : (sinPitch < -1.0f ? -1.0f : sinPitch);
     euler.pitch = LabanAngleAtan2(sinPitch, sqrtf((1.0f - sinPitch) * (1.0f + sinPitch)));
     const float yaw = LabanAngleAtan2(2.0f * (q.w * q.z + q.x * q.y), 1.0f - 2.0f * (q.y * q.y + q.z * q.z));
-    euler.heading = LabanWrap360(-yaw);
+    /* -yaw is within [-180, 180]: into [0, 360) as LabanWrap360 does, without its fmodf. */
+    const float heading = yaw <= 0.0f ? -yaw : 360.0f - yaw;
+    euler.heading = heading >= 360.0f ? 0.0f : heading;
     return euler;
 }
 
