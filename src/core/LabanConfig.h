@@ -40,17 +40,20 @@ extern "C" {
 /*
  * Constant text in flash. On the AVR, constants the compiler places in .rodata are
  * copied into the 2 KB of SRAM at start-up; text marked LABAN_FLASH stays in flash
- * and is read a byte at a time with LABAN_FLASH_BYTE; LABAN_TEXT("...") is a literal
+ * and is read a byte at a time with LABAN_FLASH_BYTE (a float with LABAN_FLASH_FLOAT); LABAN_TEXT("...") is a literal
  * placed there. Elsewhere all three are plain C.
  */
 #if defined(__AVR__)
 #define LABAN_FLASH PROGMEM
 #define LABAN_FLASH_BYTE(pointer) pgm_read_byte(pointer)
+/** A float of a LABAN_FLASH table. */
+#define LABAN_FLASH_FLOAT(pointer) pgm_read_float(pointer)
 /** A string literal kept in flash, where it is written (avr-libc's PSTR). */
 #define LABAN_TEXT(literal) PSTR(literal)
 #else
 #define LABAN_FLASH
 #define LABAN_FLASH_BYTE(pointer) (*(const uint8_t *)(const void *)(pointer))
+#define LABAN_FLASH_FLOAT(pointer) (*(const float *)(pointer))
 #define LABAN_TEXT(literal) (literal)
 #endif
 

@@ -51,7 +51,7 @@ LABAN_NOINLINE static void ScaleQuaternion(float *const q, const float scale) {
 static void UnitStep(float *const q) { ScaleQuaternion(q, 1.5f - 0.5f * LabanVectorSquares(q, 4)); }
 
 void LabanFilterSetSettings(LabanFilter *const filter, const LabanFilterSettings *const settings) {
-    const LabanFilterSettings *const s = settings != NULL ? settings : &LabanFilterDefaultSettings;
+    const LabanFilterSettings *const s = settings;
     LabanFilterCoefficients *const c = &filter->coefficients;
     filter->settings = *s;
     c->accelStageRate = 2.0f * LabanLevelRate(s->accelTimeConstant);

@@ -224,7 +224,8 @@ typedef struct {
     LabanFilterSettings settings;
 } LabanFilter;
 
-/** Initialises (or resets) the estimator with settings (NULL: the defaults). */
+/** Initialises (or resets) the estimator with settings (not NULL; &LabanFilterDefaultSettings for
+ *  the defaults: on the AVR a firmware that does not name it keeps its 88 bytes out of SRAM). */
 void LabanFilterInitialise(LabanFilter *filter, const LabanFilterSettings *settings);
 
 /** Replaces the settings, keeping the state. */

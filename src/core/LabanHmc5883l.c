@@ -4,6 +4,8 @@
  */
 #include "LabanHmc5883l.h"
 
+#include "LabanConfig.h"
+
 const LabanHmc5883lSettings LabanHmc5883lDefaultSettings = {
     .averaging = LABAN_HMC5883L_AVERAGING_8,
     .rate = LABAN_HMC5883L_RATE_75HZ,
@@ -38,8 +40,8 @@ uint8_t LabanHmc5883lModeByte(const LabanHmc5883lMode mode) {
 }
 
 float LabanHmc5883lGainLsbPerGauss(const LabanHmc5883lGain gain) {
-    static const float table[8] = {1370.0f, 1090.0f, 820.0f, 660.0f, 440.0f, 390.0f, 330.0f, 230.0f};
-    return table[(unsigned)gain & 0x07u];
+    static const float table[8] LABAN_FLASH = {1370.0f, 1090.0f, 820.0f, 660.0f, 440.0f, 390.0f, 330.0f, 230.0f};
+    return LABAN_FLASH_FLOAT(&table[(unsigned)gain & 0x07u]);
 }
 
 float LabanHmc5883lRateHz(const LabanHmc5883lRate rate) {

@@ -4,6 +4,8 @@
  */
 #include "LabanMpu6050.h"
 
+#include "LabanConfig.h"
+
 const LabanMpu6050Settings LabanMpu6050DefaultSettings = {
     .clock = LABAN_MPU6050_CLOCK_PLL_GYRO_X,
     .dlpf = LABAN_MPU6050_DLPF_184_188HZ,
@@ -89,13 +91,13 @@ uint8_t LabanMpu6050SampleRateDivider(const LabanMpu6050Dlpf dlpf, const float r
 }
 
 float LabanMpu6050GyroSensitivity(const LabanMpu6050GyroRange range) {
-    static const float table[4] = {131.0f, 65.5f, 32.8f, 16.4f};
-    return table[(unsigned)range & 0x03u];
+    static const float table[4] LABAN_FLASH = {131.0f, 65.5f, 32.8f, 16.4f};
+    return LABAN_FLASH_FLOAT(&table[(unsigned)range & 0x03u]);
 }
 
 float LabanMpu6050AccelSensitivity(const LabanMpu6050AccelRange range) {
-    static const float table[4] = {16384.0f, 8192.0f, 4096.0f, 2048.0f};
-    return table[(unsigned)range & 0x03u];
+    static const float table[4] LABAN_FLASH = {16384.0f, 8192.0f, 4096.0f, 2048.0f};
+    return LABAN_FLASH_FLOAT(&table[(unsigned)range & 0x03u]);
 }
 
 float LabanMpu6050Temperature(const int16_t raw) {
