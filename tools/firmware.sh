@@ -8,10 +8,12 @@
 #
 #   tools/firmware.sh [--quiet] [--ide] SKETCH...     # SKETCH: a folder under examples/
 #
-# Laban's build adds two avr-gcc options the IDE does not pass (a library cannot set
-# them): -mcall-prologues (functions save and restore registers through shared code)
-# and -mrelax (the linker shortens calls and jumps that reach). Together they save
-# about 2 kB of flash at a few cycles per call. --ide builds exactly as the IDE does,
+# Laban's build adds three avr-gcc options the IDE does not pass (a library cannot set
+# them): -mcall-prologues (functions save and restore registers through shared code),
+# -mrelax (the linker shortens calls and jumps that reach) and -fshort-enums (an enum
+# in one byte where its values fit, as the AVR's 8-bit registers prefer; every object
+# of the sketch, the Arduino core's included, is built with it). Together they save
+# about 2.7 kB of flash at a few cycles per call. --ide builds exactly as the IDE does,
 # to see what a user who builds the example there gets.
 #
 # Exit status 1 when a sketch fails to build, has a warning in Laban's own sources, or
@@ -21,7 +23,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 quiet=false
-size_flags="-mcall-prologues -mrelax"
+size_flags="-mcall-prologues -mrelax -fshort-enums"
 build_root=build/firmware
 while [[ "${1:-}" == --* ]]; do
   case "$1" in

@@ -32,13 +32,22 @@ static void SetComponent(LabanVector3 *const v, const unsigned index, const floa
     }
 }
 
-LabanVector3 LabanAxisMapToBody(const LabanAxisMap *const map, const LabanVector3 sensor) {
-    LabanVector3 body = {0.0f, 0.0f, 0.0f};
+/* One row, by pointer (see LabanCalibration.c); in and out may be the same row. */
+static void ToBodyRow(const LabanAxisMap *const map, const float *const sensor, float *const body) {
+    float result[3];
     for (unsigned i = 0; i < 3; i++) {
         const int8_t a = map->axis[i];
-        const float value = Component(sensor, (unsigned)(a < 0 ? -a : a) - 1u);
-        SetComponent(&body, i, a < 0 ? -value : value);
+        const float value = sensor[(unsigned)(a < 0 ? -a : a) - 1u];
+        result[i] = a < 0 ? -value : value;
     }
+    for (unsigned i = 0; i < 3; i++) {
+        body[i] = result[i];
+    }
+}
+
+LabanVector3 LabanAxisMapToBody(const LabanAxisMap *const map, const LabanVector3 sensor) {
+    LabanVector3 body;
+    ToBodyRow(map, &sensor.x, &body.x);
     return body;
 }
 
@@ -55,7 +64,7 @@ LabanVector3 LabanAxisMapToSensor(const LabanAxisMap *const map, const LabanVect
 void LabanAxisMapToBodyMany(const LabanAxisMap *const map, const float *const sensor, const size_t count,
                             float *const body) {
     for (size_t index = 0; index < count; index++) {
-        LabanVector3ToRow(body, index, LabanAxisMapToBody(map, LabanVector3FromRow(sensor, index)));
+        ToBodyRow(map, &sensor[3 * index], &body[3 * index]);
     }
 }
 

@@ -11,31 +11,35 @@ const LabanSensorCalibration LabanSensorCalibrationIdentity = {
     {{{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}},
 };
 
-LabanVector3 LabanCalibrationApply(const LabanSensorCalibration *const calibration, const LabanVector3 reading) {
-    /* Loops rather than the unrolled LabanMatrix3MultiplyVector: the same operations in
-     * the same order (so the same results), a third of the code on the AVR. */
-    const float *const in = &reading.x;
+/* One row of three floats: out = M · (in - offset). Loops rather than the unrolled
+ * LabanMatrix3MultiplyVector: the same operations in the same order (so the same
+ * results), a third of the code on the AVR; by pointer, as the AVR passes structs by
+ * value at a cost of their size in moves on every call. */
+static void ApplyRow(const LabanSensorCalibration *const calibration, const float *const in, float *const out) {
     const float *const offset = &calibration->offset.x;
     float difference[3];
     for (unsigned axis = 0; axis < 3; axis++) {
         difference[axis] = in[axis] - offset[axis];
     }
-    LabanVector3 out;
-    float *const result = &out.x;
     for (unsigned row = 0; row < 3; row++) {
         const float *const m = calibration->matrix.m[row];
         float sum = m[0] * difference[0];
         sum += m[1] * difference[1];
         sum += m[2] * difference[2];
-        result[row] = sum;
+        out[row] = sum;
     }
+}
+
+LabanVector3 LabanCalibrationApply(const LabanSensorCalibration *const calibration, const LabanVector3 reading) {
+    LabanVector3 out;
+    ApplyRow(calibration, &reading.x, &out.x);
     return out;
 }
 
 void LabanCalibrationApplyMany(const LabanSensorCalibration *const calibration, const float *const in,
                                const size_t count, float *const out) {
     for (size_t index = 0; index < count; index++) {
-        LabanVector3ToRow(out, index, LabanCalibrationApply(calibration, LabanVector3FromRow(in, index)));
+        ApplyRow(calibration, &in[3 * index], &out[3 * index]);
     }
 }
 
