@@ -314,21 +314,25 @@ static bool StreamRoom(LabanDevice *const device) {
     return false;
 }
 
-static void RawLine(LabanDevice *const device, const LabanMpu6050Raw *const raw, const bool withField) {
+LABAN_NOINLINE static void RawLine(LabanDevice *const device, const LabanMpu6050Raw *const raw, const bool withField) {
+    /* One field at a time, not one LabanLineAppend of ten numbers: raw mode's stack is the
+     * deepest of the loop and on the Uno it ran into the statics (Wire's vtable). */
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_RAW);
-    LabanLineAppend(line, LABAN_TEXT(",%U,%d,%d,%d,%d,%d,%d,%d"), device->sample, raw->accel[0], raw->accel[1],
-                    raw->accel[2], raw->temperature, raw->gyro[0], raw->gyro[1], raw->gyro[2]);
-    if (withField) {
-        LabanLineAppend(line, LABAN_TEXT(",%d,%d,%d"), device->magCounts[0], device->magCounts[1],
-                        device->magCounts[2]);
-    } else {
-        LabanLineAppend(line, LABAN_TEXT(",,,"));
+    LabanLineField(line);
+    LabanLinePutUnsigned(line, device->sample);
+    for (uint8_t index = 0; index < 10; index++) {
+        LabanLineField(line);
+        if (index < 7) {
+            LabanLinePutInteger(line, index < 3 ? raw->accel[index] : index == 3 ? raw->temperature : raw->gyro[index - 4]);
+        } else if (withField) {
+            LabanLinePutInteger(line, device->magCounts[index - 7]);
+        }
     }
     LabanLineEnd(line);
 }
 
-static void AttitudeLine(LabanDevice *const device) {
+LABAN_NOINLINE static void AttitudeLine(LabanDevice *const device) {
     const LabanEuler euler = LabanQuaternionToEuler(LabanFilterGetQuaternion(&device->filter));
     const bool hasMag = device->setup.magChip != LABAN_MAG_NONE;
     if (device->mode == LABAN_MODE_PLOT) {
@@ -351,7 +355,7 @@ static void AttitudeLine(LabanDevice *const device) {
 }
 
 /** PJRC MotionCal's `Raw:` line: 8192 per g, 16 per °/s, 10 per µT, uncalibrated, body frame. */
-static void MotionCalLine(LabanDevice *const device, const LabanMpu6050Raw *const raw) {
+LABAN_NOINLINE static void MotionCalLine(LabanDevice *const device, const LabanMpu6050Raw *const raw) {
     const LabanVector3 field = FieldInBody(device); /* zero without a magnetometer (scale 0) */
     const float scales[2] = {8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale,
                              16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale};
@@ -432,7 +436,7 @@ static void ServeMagnetometer(LabanDevice *const device, const uint32_t now) {
     device->magDue = now + (chip == LABAN_MAG_HMC5883L_NO_RDY ? period : period - MAG_EARLY_MICROS);
 }
 
-static void FifoOverflowed(LabanDevice *const device, const uint32_t now) {
+LABAN_NOINLINE static void FifoOverflowed(LabanDevice *const device, const uint32_t now) {
     /* What the FIFO held and what came while it was full are lost: estimated from the
      * time since it was last read, on the sample clock. */
     const float elapsed = (float)(now - device->lastDrain) * 1e-6f;
@@ -484,7 +488,7 @@ static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
     return true;
 }
 
-static void ServeStat(LabanDevice *const device, const uint32_t now) {
+LABAN_NOINLINE static void ServeStat(LabanDevice *const device, const uint32_t now) {
     if (!Reached(now, device->statDue)) {
         return;
     }

@@ -241,7 +241,7 @@ static void BeginCalibration(LabanDevice *const device) {
     }
 }
 
-void LabanDeviceServeInput(LabanDevice *const device) {
+LABAN_NOINLINE void LabanDeviceServeInput(LabanDevice *const device) {
     const LabanDeviceIo *const io = device->io;
     for (uint8_t budget = CHARACTERS_PER_POLL; budget > 0; budget--) {
         const int16_t received = io->read(io->context);
