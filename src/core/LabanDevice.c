@@ -400,14 +400,16 @@ static void ProcessSample(LabanDevice *const device, const uint8_t *const packet
     device->sample++;
 
     const LabanMode mode = device->mode;
-    if (mode == LABAN_MODE_RAW && StreamRoom(device)) {
+    const bool rawSent = mode == LABAN_MODE_RAW && StreamRoom(device);
+    if (rawSent) {
         RawLine(device, &raw, withField);
     }
     if (mode == LABAN_MODE_QUIET || device->outDivider == 0 || ++device->outCount < device->outDivider) {
         return;
     }
     device->outCount = 0;
-    if (!StreamRoom(device)) {
+    /* The RAW line has just filled the transmit buffer: its ATT line goes with it. */
+    if (!rawSent && !StreamRoom(device)) {
         return;
     }
     if (mode == LABAN_MODE_MOTIONCAL) {
