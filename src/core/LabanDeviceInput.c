@@ -71,6 +71,13 @@ static void CommandMode(LabanDevice *const device, const LabanCommand *const com
     }
     device->mode = mode;
     device->outCount = 0;
+    if (mode == LABAN_MODE_RAW && device->imuReady) {
+        /* The sensors and the estimator start again (the boot's path, then a CAP line): the
+         * estimator's first sample is the first RAW line, so a host replay of the RAW
+         * lines gives the board's ATT lines. */
+        device->imuReady = false;
+        device->retryDue = device->io->micros(device->io->context);
+    }
     LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("mode,%S"), LabanCommandModeName(mode));
 }
 
