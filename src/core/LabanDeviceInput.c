@@ -125,6 +125,7 @@ static void CommandDeclination(LabanDevice *const device, const LabanCommand *co
 }
 
 static void CommandHelp(LabanDevice *const device) {
+    /* Without the `$LB`: a field holds no `$` (docs/protocol.md). */
     static const char lines[] LABAN_FLASH = "MODE att|raw|plot|motioncal|quiet: output mode\0"
                                             "RATE Hz: fusion rate 4 to 500\0"
                                             "OUT Hz: attitude lines per second (0: none)\0"
@@ -134,7 +135,7 @@ static void CommandHelp(LabanDevice *const device) {
                                             "(ACK every 32 characters)\0"
                                             "UNCAL: forget the stored calibration\0";
     for (uint8_t index = 0; index < 7; index++) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("help,$LB%S"), LabanTextListItem(lines, index));
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index));
     }
     LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("help"));
 }
