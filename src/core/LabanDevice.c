@@ -425,12 +425,22 @@ static void ServeMagnetometer(LabanDevice *const device, const uint32_t now) {
         return;
     }
     bool fresh = false;
+    int16_t last[3];
+    for (uint8_t axis = 0; axis < 3; axis++) {
+        last[axis] = device->magCounts[axis];
+    }
     if (LabanSensorsReadMagnetometer(&device->io->i2c, &device->setup, device->magCounts, &fresh,
                                      &device->magValid) != LABAN_SENSORS_OK) {
         device->counters.busErrors++;
         return;
     }
-    if (!fresh) {
+    /* The HMC5883L's RDY stays set after its data are read, until the next measurement
+     * enters: asked early, it gives the last reading again. */
+    bool same = chip == LABAN_MAG_HMC5883L;
+    for (uint8_t axis = 0; axis < 3; axis++) {
+        same = same && last[axis] == device->magCounts[axis];
+    }
+    if (!fresh || same) {
         return; /* asked early: again at the next poll */
     }
     device->magFresh = true;
