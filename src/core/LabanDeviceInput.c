@@ -179,7 +179,7 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
         LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,command checksum does not match: ignored"));
         break;
     default:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: send $LBHELP for the list"));
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: LBHELP lists them"));
         break;
     }
 }
