@@ -1,0 +1,77 @@
+"""Helpers of the firmware-in-the-loop tests (test_firmware_*.py): the real firmware ELF
+(`make firmware`'s main sketch, built for the Uno) in the simulated board, its lines
+checked against the protocol (docs/protocol.md) as they come."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from pathlib import Path
+
+import pytest
+
+from laban.firmware import Line, SimBoard
+from laban.firmware.protocol import Line as ProtocolLine
+from laban.firmware.protocol import SequenceCheck, parse_line, upload_chunks
+
+ROOT = Path(__file__).resolve().parents[2]
+HARNESS = ROOT / "build" / "sim" / "laban-board"
+FIRMWARE = ROOT / "build" / "firmware" / "LabanFirmware" / "LabanFirmware.ino.elf"
+
+
+def require_built() -> None:
+    for path, target in ((HARNESS, "make sim"), (FIRMWARE, "make firmware")):
+        if not path.is_file():
+            pytest.fail(f"{path} is missing: run {target} (make test builds both)")
+
+
+def board(setup: str = "gy521+gy271", **options: object) -> SimBoard:
+    """The firmware on the simulated board (a context manager)."""
+    return SimBoard(FIRMWARE, setup, harness=HARNESS, **options)  # type: ignore[arg-type]
+
+
+def checked(lines: Iterable[Line]) -> list[ProtocolLine]:
+    """Every line parsed (a bad checksum or a cut line fails the test) and its sequence
+    number one more than the line before (a HELLO at 0 starts again). A line that a
+    reset cut short is glued to the banner after it: the banner is taken from its `$`
+    on, as a receiver does (a field holds no `$`)."""
+    texts = [line.text.decode("latin-1") for line in lines]
+    parsed = [parse_line(text[text.rfind("$LBHELLO,") :] if is_hello(text.encode()) else text) for text in texts]
+    sequence = SequenceCheck()
+    for line in parsed:
+        assert line.sequence is not None, f"an unframed line in a Laban mode: {line.text!r}"
+        sequence.feed(line)
+    assert sequence.lost == 0, f"sequence gaps {sequence.gaps}"
+    return parsed
+
+
+def of_kind(lines: Iterable[ProtocolLine], kind: str) -> list[ProtocolLine]:
+    return [line for line in lines if line.kind == kind]
+
+
+def upload(b: SimBoard, text: str, timeout: float = 2.0) -> Line:
+    """Sends a `$LBCAL` line in the pieces the board acknowledges, each after the ACK of
+    the one before; returns the answer that ends it (OK or ERR, or the HELLO of a reset
+    meanwhile)."""
+    chunks = upload_chunks(text)
+    for index, chunk in enumerate(chunks):
+        b.send(chunk)
+        last = index == len(chunks) - 1
+        got = b.wait_line(_final if last else _ack_or_final, timeout)
+        if not got.text.startswith(b"$LBACK"):
+            if not last and got.text.startswith(b"$LBERR"):
+                b.send("\n")  # refused midway: the board swallows the rest up to a line end
+            return got
+    raise AssertionError("unreachable")
+
+
+def _final(line: bytes) -> bool:
+    return line.startswith((b"$LBOK", b"$LBERR")) or is_hello(line)
+
+
+def is_hello(line: bytes) -> bool:
+    """A banner, also one glued to the line a reset cut short."""
+    return b"$LBHELLO," in line
+
+
+def _ack_or_final(line: bytes) -> bool:
+    return line.startswith(b"$LBACK") or _final(line)
