@@ -28,6 +28,9 @@ APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-
 ARDUINO_HARDWARE := /usr/share/arduino/hardware
 
 CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)
+# The main sketch's ELF for the Uno: the firmware-in-the-loop tests (tests/python/test_firmware_*.py) run it.
+FIRMWARE_ELF := build/firmware/LabanFirmware/LabanFirmware.ino.elf
+FIRMWARE_SOURCES := $(shell find src examples/LabanFirmware -type f) library.properties library.json tools/firmware.sh
 PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
 	CMakeLists.txt pyproject.toml
 
@@ -225,7 +228,7 @@ test-lint: $(STAMPS)/package
 	$(BIN)/mypy --config-file pyproject.toml -p laban
 	$(BIN)/mypy --config-file pyproject.toml sim/avr_bench.py
 
-test-python: $(STAMPS)/package sim
+test-python: $(STAMPS)/package sim $(FIRMWARE_ELF)
 	$(BIN)/python -m pytest
 
 clean:
@@ -235,8 +238,11 @@ clean:
 # Built as the Arduino IDE builds sketches (arduino-builder, the Uno, -Os -flto), with
 # Debian's gcc-avr and arduino-core-avr. The main sketch is the last one printed.
 FIRMWARE_EXAMPLES := RawLogger Plotter CalibrationHelper LabanFirmware
-FIRMWARE_ELF := build/firmware/LabanFirmware/LabanFirmware.ino.elf
 
 firmware: $(STAMPS)/apt
 	@test -d /usr/share/arduino/hardware/arduino/avr || { echo "error: arduino-core-avr is missing: run 'make setup' as root (or sudo)" >&2; exit 1; }
 	tools/firmware.sh $(FIRMWARE_EXAMPLES)
+
+# Only an ELF that fits the Uno is kept (tools/firmware.sh links a larger one to report its size).
+$(FIRMWARE_ELF): $(FIRMWARE_SOURCES) $(STAMPS)/apt
+	tools/firmware.sh LabanFirmware || { rm -f $@; exit 1; }
