@@ -324,7 +324,8 @@ LABAN_NOINLINE static void RawLine(LabanDevice *const device, const LabanMpu6050
     for (uint8_t index = 0; index < 10; index++) {
         LabanLineField(line);
         if (index < 7) {
-            LabanLinePutInteger(line, index < 3 ? raw->accel[index] : index == 3 ? raw->temperature : raw->gyro[index - 4]);
+            const int16_t count = index < 3 ? raw->accel[index] : index == 3 ? raw->temperature : raw->gyro[index - 4];
+            LabanLinePutInteger(line, count);
         } else if (withField) {
             LabanLinePutInteger(line, device->magCounts[index - 7]);
         }
