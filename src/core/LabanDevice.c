@@ -314,21 +314,26 @@ static bool StreamRoom(LabanDevice *const device) {
     return false;
 }
 
-static void RawLine(LabanDevice *const device, const LabanMpu6050Raw *const raw, const bool withField) {
+LABAN_NOINLINE static void RawLine(LabanDevice *const device, const LabanMpu6050Raw *const raw, const bool withField) {
+    /* One field at a time, not one LabanLineAppend of ten numbers: raw mode's stack is the
+     * deepest of the loop and on the Uno it ran into the statics (Wire's vtable). */
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_RAW);
-    LabanLineAppend(line, LABAN_TEXT(",%U,%d,%d,%d,%d,%d,%d,%d"), device->sample, raw->accel[0], raw->accel[1],
-                    raw->accel[2], raw->temperature, raw->gyro[0], raw->gyro[1], raw->gyro[2]);
-    if (withField) {
-        LabanLineAppend(line, LABAN_TEXT(",%d,%d,%d"), device->magCounts[0], device->magCounts[1],
-                        device->magCounts[2]);
-    } else {
-        LabanLineAppend(line, LABAN_TEXT(",,,"));
+    LabanLineField(line);
+    LabanLinePutUnsigned(line, device->sample);
+    for (uint8_t index = 0; index < 10; index++) {
+        LabanLineField(line);
+        if (index < 7) {
+            const int16_t count = index < 3 ? raw->accel[index] : index == 3 ? raw->temperature : raw->gyro[index - 4];
+            LabanLinePutInteger(line, count);
+        } else if (withField) {
+            LabanLinePutInteger(line, device->magCounts[index - 7]);
+        }
     }
     LabanLineEnd(line);
 }
 
-static void AttitudeLine(LabanDevice *const device) {
+LABAN_NOINLINE static void AttitudeLine(LabanDevice *const device) {
     const LabanEuler euler = LabanQuaternionToEuler(LabanFilterGetQuaternion(&device->filter));
     const bool hasMag = device->setup.magChip != LABAN_MAG_NONE;
     if (device->mode == LABAN_MODE_PLOT) {
@@ -349,7 +354,7 @@ static void AttitudeLine(LabanDevice *const device) {
 }
 
 /** PJRC MotionCal's `Raw:` line: 8192 per g, 16 per °/s, 10 per µT, uncalibrated, body frame. */
-static void MotionCalLine(LabanDevice *const device, const LabanMpu6050Raw *const raw) {
+LABAN_NOINLINE static void MotionCalLine(LabanDevice *const device, const LabanMpu6050Raw *const raw) {
     const LabanVector3 field = FieldInBody(device); /* zero without a magnetometer (scale 0) */
     const float scales[2] = {8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale,
                              16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale};
@@ -394,14 +399,16 @@ static void ProcessSample(LabanDevice *const device, const uint8_t *const packet
     device->sample++;
 
     const LabanMode mode = device->mode;
-    if (mode == LABAN_MODE_RAW && StreamRoom(device)) {
+    const bool rawSent = mode == LABAN_MODE_RAW && StreamRoom(device);
+    if (rawSent) {
         RawLine(device, &raw, withField);
     }
     if (mode == LABAN_MODE_QUIET || device->outDivider == 0 || ++device->outCount < device->outDivider) {
         return;
     }
     device->outCount = 0;
-    if (!StreamRoom(device)) {
+    /* The RAW line has just filled the transmit buffer: its ATT line goes with it. */
+    if (!rawSent && !StreamRoom(device)) {
         return;
     }
     if (mode == LABAN_MODE_MOTIONCAL) {
@@ -417,12 +424,22 @@ static void ServeMagnetometer(LabanDevice *const device, const uint32_t now) {
         return;
     }
     bool fresh = false;
+    int16_t last[3];
+    for (uint8_t axis = 0; axis < 3; axis++) {
+        last[axis] = device->magCounts[axis];
+    }
     if (LabanSensorsReadMagnetometer(&device->io->i2c, &device->setup, device->magCounts, &fresh,
                                      &device->magValid) != LABAN_SENSORS_OK) {
         device->counters.busErrors++;
         return;
     }
-    if (!fresh) {
+    /* The HMC5883L's RDY stays set after its data are read, until the next measurement
+     * enters: asked early, it gives the last reading again. */
+    bool same = chip == LABAN_MAG_HMC5883L;
+    for (uint8_t axis = 0; axis < 3; axis++) {
+        same = same && last[axis] == device->magCounts[axis];
+    }
+    if (!fresh || same) {
         return; /* asked early: again at the next poll */
     }
     device->magFresh = true;
@@ -430,7 +447,7 @@ static void ServeMagnetometer(LabanDevice *const device, const uint32_t now) {
     device->magDue = now + (chip == LABAN_MAG_HMC5883L_NO_RDY ? period : period - MAG_EARLY_MICROS);
 }
 
-static void FifoOverflowed(LabanDevice *const device, const uint32_t now) {
+LABAN_NOINLINE static void FifoOverflowed(LabanDevice *const device, const uint32_t now) {
     /* What the FIFO held and what came while it was full are lost: estimated from the
      * time since it was last read, on the sample clock. */
     const float elapsed = (float)(now - device->lastDrain) * 1e-6f;
@@ -482,7 +499,7 @@ static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
     return true;
 }
 
-static void ServeStat(LabanDevice *const device, const uint32_t now) {
+LABAN_NOINLINE static void ServeStat(LabanDevice *const device, const uint32_t now) {
     if (!Reached(now, device->statDue)) {
         return;
     }

@@ -71,6 +71,13 @@ static void CommandMode(LabanDevice *const device, const LabanCommand *const com
     }
     device->mode = mode;
     device->outCount = 0;
+    if (mode == LABAN_MODE_RAW && device->imuReady) {
+        /* The sensors and the estimator start again (the boot's path, then a CAP line): the
+         * estimator's first sample is the first RAW line, so a host replay of the RAW
+         * lines gives the board's ATT lines. */
+        device->imuReady = false;
+        device->retryDue = device->io->micros(device->io->context);
+    }
     LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("mode,%S"), LabanCommandModeName(mode));
 }
 
@@ -118,6 +125,7 @@ static void CommandDeclination(LabanDevice *const device, const LabanCommand *co
 }
 
 static void CommandHelp(LabanDevice *const device) {
+    /* Without the `$LB`: a field holds no `$` (docs/protocol.md). */
     static const char lines[] LABAN_FLASH = "MODE att|raw|plot|motioncal|quiet: output mode\0"
                                             "RATE Hz: fusion rate 4 to 500\0"
                                             "OUT Hz: attitude lines per second (0: none)\0"
@@ -127,7 +135,7 @@ static void CommandHelp(LabanDevice *const device) {
                                             "(ACK every 32 characters)\0"
                                             "UNCAL: forget the stored calibration\0";
     for (uint8_t index = 0; index < 7; index++) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("help,$LB%S"), LabanTextListItem(lines, index));
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index));
     }
     LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("help"));
 }
@@ -171,7 +179,7 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
         LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,command checksum does not match: ignored"));
         break;
     default:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: send $LBHELP for the list"));
+        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: LBHELP lists them"));
         break;
     }
 }
@@ -241,7 +249,7 @@ static void BeginCalibration(LabanDevice *const device) {
     }
 }
 
-void LabanDeviceServeInput(LabanDevice *const device) {
+LABAN_NOINLINE void LabanDeviceServeInput(LabanDevice *const device) {
     const LabanDeviceIo *const io = device->io;
     for (uint8_t budget = CHARACTERS_PER_POLL; budget > 0; budget--) {
         const int16_t received = io->read(io->context);
