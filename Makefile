@@ -243,6 +243,8 @@ firmware: $(STAMPS)/apt
 	@test -d /usr/share/arduino/hardware/arduino/avr || { echo "error: arduino-core-avr is missing: run 'make setup' as root (or sudo)" >&2; exit 1; }
 	tools/firmware.sh $(FIRMWARE_EXAMPLES)
 
-# Only an ELF that fits the Uno is kept (tools/firmware.sh links a larger one to report its size).
+# The tests' ELF. One that does not fit the Uno is kept too, with a warning: the
+# firmware-in-the-loop tests then run it on a simulated ATmega328P given more flash
+# (tests/python/firmware_sim.py says so in every run), while make firmware fails.
 $(FIRMWARE_ELF): $(FIRMWARE_SOURCES) $(STAMPS)/apt
-	tools/firmware.sh LabanFirmware || { rm -f $@; exit 1; }
+	tools/firmware.sh --allow-oversize LabanFirmware || { rm -f $@; exit 1; }

@@ -6,7 +6,7 @@
 # Uno and against the firmware's budget (75 % of 32 KB flash, 75 % of 2 KB SRAM with the
 # measured peak stack counted; docs/firmware.md).
 #
-#   tools/firmware.sh [--quiet] [--ide] SKETCH...     # SKETCH: a folder under examples/
+#   tools/firmware.sh [--quiet] [--ide] [--allow-oversize] SKETCH...   # SKETCH: a folder under examples/
 #
 # Laban's build adds three avr-gcc options the IDE does not pass (a library cannot set
 # them): -mcall-prologues (functions save and restore registers through shared code),
@@ -23,17 +23,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 quiet=false
+allow_oversize=false   # exit 0 for a sketch that builds but does not fit (reported all the same)
 size_flags="-mcall-prologues -mrelax -fshort-enums"
 build_root=build/firmware
 while [[ "${1:-}" == --* ]]; do
   case "$1" in
     --quiet) quiet=true ;;
     --ide) size_flags=""; build_root=build/firmware-ide ;;
-    *) echo "usage: tools/firmware.sh [--quiet] [--ide] SKETCH..." >&2; exit 2 ;;
+    --allow-oversize) allow_oversize=true ;;
+    *) echo "usage: tools/firmware.sh [--quiet] [--ide] [--allow-oversize] SKETCH..." >&2; exit 2 ;;
   esac
   shift
 done
-[[ $# -gt 0 ]] || { echo "usage: tools/firmware.sh [--quiet] [--ide] SKETCH..." >&2; exit 2; }
+[[ $# -gt 0 ]] || { echo "usage: tools/firmware.sh [--quiet] [--ide] [--allow-oversize] SKETCH..." >&2; exit 2; }
 
 hardware=/usr/share/arduino/hardware
 builder_platform=/usr/share/arduino-builder
@@ -83,7 +85,7 @@ for sketch in "$@"; do
   read -r text data bss < <(avr-size "$elf" | awk 'NR == 2 {print $1, $2, $3}')
   flash=$((text + data))
   ram=$((data + bss))
-  fits=yes; [[ $flash -le $flash_limit && $ram -le $ram_limit ]] || { fits=no; status=1; }
+  fits=yes; [[ $flash -le $flash_limit && $ram -le $ram_limit ]] || { fits=no; $allow_oversize || status=1; }
   if $quiet; then
     echo "$elf"
   else
@@ -93,6 +95,12 @@ for sketch in "$@"; do
     printf '  SRAM  %6d B static of %d (%d %%), budget %d with the peak stack (measured in simavr by make test)\n' \
       "$ram" "$ram_limit" $((100 * ram / ram_limit)) "$ram_budget"
   fi
-  [[ $fits == yes ]] || echo "error: $sketch does not fit the Uno ($flash B flash, $ram B static SRAM)" >&2
+  if [[ $fits == no ]]; then
+    if $allow_oversize; then
+      echo "warning: $sketch does not fit the Uno ($flash B flash, $ram B static SRAM)" >&2
+    else
+      echo "error: $sketch does not fit the Uno ($flash B flash, $ram B static SRAM)" >&2
+    fi
+  fi
 done
 exit $status

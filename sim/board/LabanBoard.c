@@ -86,6 +86,7 @@ typedef struct {
     bool control;
     const char *summaryPath;
     uint32_t frequency;
+    uint32_t flashSize;
     bool traceI2c;
     bool verbose;
 } Options;
@@ -232,13 +233,15 @@ static void Usage(FILE *stream) {
             "  --control           the Python driver's protocol on stdin/stdout (laban.firmware.SimBoard)\n"
             "  --summary FILE      write the JSON summary to FILE (raw mode: else to stderr)\n"
             "  --frequency HZ      the AVR's clock (default 16000000)\n"
+            "  --flash-size BYTES  program memory, 32768 (the ATmega328P, default) to 131072: room for a\n"
+            "                      development build that does not fit the Uno yet (a warning says so)\n"
             "  --trace-i2c         every I2C event on stderr\n"
             "  --verbose           pass on simavr's warnings too\n");
 }
 
 static Options ParseOptions(const int argc, char **argv) {
     Options o = {.setup = "gy521+gy271", .mpuAddress = 0x68, .mpuId = 0x68, .frequency = 16000000u,
-                 .duration = -1.0};
+                 .flashSize = 32768u, .duration = -1.0};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const bool hasValue = i + 1 < argc;
@@ -273,6 +276,14 @@ static Options ParseOptions(const int argc, char **argv) {
                                argv[i]);
             }
             o.mpuAddress = (uint8_t)v;
+        } else if (strcmp(a, "--flash-size") == 0) {
+            const uint64_t v = Whole(argv[++i], a);
+            if (v < 32768u || v > 131072u || (v & 1u) != 0) {
+                LabanBoardFail(LABAN_BOARD_EXIT_USAGE,
+                               "--flash-size is an even number of bytes from 32768 to 131072 (a 16-bit program "
+                               "counter), not %s", argv[i]);
+            }
+            o.flashSize = (uint32_t)v;
         } else if (strcmp(a, "--mpu-id") == 0) {
             const uint64_t v = Whole(argv[++i], a);
             if (v > 0xFF) {
@@ -862,6 +873,21 @@ int main(int argc, char **argv) {
     avr->log = o->verbose ? LOG_WARNING : LOG_ERROR;
     avr->frequency = o->frequency; /* the ELF has no clock section: simavr would not know */
     avr->sleep = NoSleep;
+    if (o->flashSize > avr->flashend + 1u) {
+        /* A larger program memory than the part's, for a development build (--flash-size):
+         * the core is the ATmega328P's in every other respect (2 KB of SRAM, its I/O). */
+        uint8_t *const flash = realloc(avr->flash, o->flashSize);
+        if (flash == NULL) {
+            LabanBoardFail(LABAN_BOARD_EXIT_USAGE, "no memory for --flash-size %u", (unsigned)o->flashSize);
+        }
+        memset(flash + avr->flashend + 1u, 0xFF, o->flashSize - (avr->flashend + 1u));
+        avr->flash = flash;
+        avr->flashend = o->flashSize - 1u;
+    }
+    if (firmware.flashsize > 32768u) {
+        fprintf(stderr, "laban-board: warning: %s holds %u bytes of program, more than the ATmega328P's 32768: "
+                "it runs here only with --flash-size, never on an Uno\n", o->program, (unsigned)firmware.flashsize);
+    }
     avr_load_firmware(avr, &firmware);
     if (firmware.flashsize == 0) {
         LabanBoardFail(LABAN_BOARD_EXIT_USAGE, "%s holds no program for the AVR", o->program);

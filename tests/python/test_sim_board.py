@@ -210,6 +210,8 @@ def test_harness_errors_are_one_line_with_an_exit_code(tmp_path: Path) -> None:
     assert "not an ELF file" in run(str(tmp_path / "text.elf")).stderr
     assert run("--setup", "gy999", str(PROBE)).returncode == 2
     assert "unknown option --fast" in run("--fast", str(PROBE)).stderr
+    too_big = run("--flash-size", "262144", str(PROBE))
+    assert too_big.returncode == 2 and "--flash-size is an even number of bytes" in too_big.stderr
     (tmp_path / "bad.feed").write_bytes(b"LBFEED00" + bytes(56))
     bad = run("--feed", str(tmp_path / "bad.feed"), str(PROBE))
     assert bad.returncode == 2 and "is not a feed file" in bad.stderr
@@ -228,6 +230,17 @@ def test_a_crash_ends_the_run_with_its_place() -> None:
         with pytest.raises(SimBoardError, match=r"crashed at PC 0x8000") as error:
             b.wait_line(b"never")
     assert error.value.exit_code == 4
+
+
+def test_a_larger_flash_runs_the_same_program() -> None:
+    """--flash-size gives room to a development build; a program that fits runs as before
+    and a jump past 32 KB lands in erased flash (0xFFFF), not in a crash report at 0x8000."""
+    with board(flash_size=65536) as b:
+        b.wait_line(b"boot")
+        b.send_line("z")
+        with pytest.raises(SimBoardError) as error:
+            b.wait_line(b"never", timeout=0.2)
+    assert "crashed at PC 0x8000" not in str(error.value)
 
 
 def test_a_program_that_stops_ends_the_run() -> None:

@@ -141,6 +141,8 @@ class SimBoard:
         trace_i2c: every I2C event on the harness's stderr (the `log`).
         harness: laban-board's path (default: find_harness()).
         frequency_hz: the AVR's clock.
+        flash_size: program memory in bytes (32768, the ATmega328P's, when None; up to
+            131072 for a development build that does not fit the Uno yet).
         wall_timeout: the longest any one call may wait for the harness, wall seconds.
     """
 
@@ -162,6 +164,7 @@ class SimBoard:
         trace_i2c: bool = False,
         harness: str | Path | None = None,
         frequency_hz: int = DEFAULT_FREQUENCY_HZ,
+        flash_size: int | None = None,
         wall_timeout: float = 300.0,
     ) -> None:
         if setup not in SETUPS:
@@ -188,6 +191,8 @@ class SimBoard:
             self._options += ["--power-off-after-eeprom-writes", str(int(power_off_after_eeprom_writes))]
         for t in reset_at:
             self._options += ["--reset-at", repr(float(t))]
+        if flash_size is not None:
+            self._options += ["--flash-size", str(int(flash_size))]
         if realtime:
             self._options.append("--realtime")
         if trace_i2c:
