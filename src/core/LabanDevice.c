@@ -96,8 +96,13 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
     const LabanMagChip chip = setup->magChip;
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_CAP);
-    LabanLineAppend(line, LABAN_TEXT(",fw=%S,imu=MPU6050@%X,mag=%S"), LABAN_TEXT(LABAN_VERSION),
-                    (unsigned)setup->imuAddress,
+    LabanLineAppend(line, LABAN_TEXT(",fw=%S,imu="), LABAN_TEXT(LABAN_VERSION));
+    if (device->imuReady) {
+        LabanLineAppend(line, LABAN_TEXT("MPU6050@%X"), (unsigned)setup->imuAddress);
+    } else {
+        LabanLineAppend(line, LABAN_TEXT("none")); /* not found (yet: the boot is tried again) */
+    }
+    LabanLineAppend(line, LABAN_TEXT(",mag=%S"),
                     LabanTextListItem(LABAN_TEXT("none\0HMC5883L\0HMC5883L-nordy\0QMC5883L"), (uint8_t)chip));
     if (chip != LABAN_MAG_NONE) {
         LabanLineAppend(line, LABAN_TEXT("@%X%S"), (unsigned)setup->magAddress,

@@ -61,6 +61,8 @@ def test_boot_names_the_parts_and_what_is_wrong(setup: str, twin: Simulation) ->
     assert keys["fw"] == __version__ and keys["mag"] == mag, keys
     if has_mpu:
         assert keys["imu"] == "MPU6050@68" and keys["rate"] == "200.0" and keys["out"] == "100.0", keys
+    else:
+        assert keys["imu"] == "none", keys
     assert keys["magrate"] == {"HMC5883L": "75", "QMC5883L": "100", "none": "0"}[mag.split("@")[0].split("-")[0]]
     assert keys["cal"] == "defaults" and keys["acc"] == "8g" and keys["gyr"] == "500dps", keys
 
