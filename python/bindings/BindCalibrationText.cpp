@@ -247,17 +247,8 @@ void BindCalibrationText(nb::module_ &module) {
             return std::string(text);
         },
         nb::arg("value"), nb::arg("decimals"),
-        "LabanNumberFormatFixed: value with `decimals` digits after the point, half away from zero; '' when it "
+        "LabanNumberFormatFixed: value with `decimals` digits after the point, ties to even (Python's format); '' when it "
         "cannot be written.");
-    module.def(
-        "number_format_significant",
-        [](const float value) {
-            char text[LABAN_NUMBER_SIGNIFICANT_MAX + 1];
-            LabanNumberFormatSignificant(value, text, sizeof text);
-            return std::string(text);
-        },
-        nb::arg("value"), "LabanNumberFormatSignificant: 7 to 9 significant digits that read back exactly; '' for "
-                          "nan and inf.");
 }
 
 }  // namespace laban_bindings

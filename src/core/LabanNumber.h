@@ -7,15 +7,16 @@
  * Unit-free: a number is read and written as it is, in whatever unit its caller
  * gives it. Text is ASCII; nothing here needs a terminating NUL on input.
  *
- * Exactness. Reading rounds the decimal value correctly to the nearest float32 (ties
- * to even, subnormals included) for every input of up to 9 significant digits, at any
- * exponent: the float32 that Python's numpy.float32(text) gives. Longer mantissas are
- * cut to their first 9 significant digits (a relative change below 1e-8, a fifth of a
- * float32 step), the cut digits kept as a sticky bit: the result is then within one
- * step of the correct one (tests/c/test_number.c measures how often it is not exact).
- * Writing works on the float's exact binary value. Both use integer arithmetic only
- * (a 160-bit scratch number on the stack, about 50 bytes with its partner), so every
- * target computes the same bits: no float operation is involved at all.
+ * Reading keeps the first 19 significant digits (more are cut, the cut ones kept as a
+ * sticky bit) and scales them by the power of ten in 64-bit integer arithmetic (bytes
+ * on the stack, no float operation): every target computes the same bits, which the
+ * calibration's fingerprint (LabanCalStore.h) relies on. The result is within one
+ * float32 step of the correctly rounded value (the float32 that Python's
+ * numpy.float32(text) gives) for every input, and is that value unless the text lies
+ * within 2^-49 of its magnitude of a half-way point between two float32, which no test
+ * has yet met (tests/c/test_number.c counts it over a million random texts);
+ * subnormals included. Writing a fixed-point number works on the float's exact value
+ * the same way.
  *
  * Output. Every Format function writes its characters and a terminating NUL and
  * returns the number of characters (NUL not counted); when they do not fit in
@@ -37,8 +38,6 @@ extern "C" {
 #define LABAN_NUMBER_FIXED_MAX 12
 /** Decimals LabanNumberFormatFixed takes at most. */
 #define LABAN_NUMBER_DECIMALS_MAX 9
-/** Characters LabanNumberFormatSignificant writes at most ("-1.23456789e-38"). */
-#define LABAN_NUMBER_SIGNIFICANT_MAX 15
 /** Characters of an int32 at most ("-2147483648"). */
 #define LABAN_NUMBER_INT32_MAX 11
 
@@ -52,8 +51,9 @@ typedef enum {
 /**
  * Reads `length` characters as one decimal number:
  *   [+|-] digits [. [digits]] [(e|E) [+|-] digits]   or   [+|-] . digits [exponent]
- * and nothing else (no spaces, no hexadecimal, no thousands separators; more than
- * 2000 zeros between the point and the first nonzero digit is refused as SYNTAX).
+ * and nothing else (no spaces, no hexadecimal, no thousands separators; a text that
+ * puts its last kept digit more than 2000 places from the point, thousands of zeros
+ * after it or of digits before it, is refused as SYNTAX).
  * Values below half the smallest subnormal become ±0. `*value` is written only on
  * LABAN_NUMBER_OK.
  */
@@ -64,24 +64,13 @@ bool LabanNumberParse(const char *text, size_t length, float *value);
 
 /**
  * `value` with `decimals` (0..9) digits after the point: the exact value of the float
- * rounded half away from zero ("12.35" for 12.345f at 2, whose float is 12.3450003).
- * A result that rounds to zero has no sign ("0.00", never "-0.00"). Returns 0 (writes
- * nothing) for NaN, ±inf, decimals above 9, and values whose scaled magnitude
- * |value|·10^decimals rounds beyond 2147483647.
+ * rounded to nearest, ties to even, as C's printf("%.*f") and Python's
+ * format(value, ".Nf") write it ("12.35" for 12.345f at 2, whose float is 12.3450003;
+ * "0.12" for 0.125f, a tie). A result that rounds to zero has no sign ("0.00", never
+ * "-0.00"). Returns 0 (writes nothing) for NaN, ±inf, decimals above 9, and values
+ * whose scaled magnitude |value|·10^decimals rounds beyond 2147483647.
  */
 size_t LabanNumberFormatFixed(float value, uint8_t decimals, char *out, size_t capacity);
-
-/**
- * `value` with the fewest of 7, 8 or 9 significant digits that LabanNumberRead (and
- * any correctly rounding reader) reads back as exactly `value`, the same bits (-0 as
- * "-0"); 9 always suffice. The text is printf's %.<P>g of the value at that precision
- * P (exact value, ties to even, trailing zeros dropped): plain when the decimal
- * exponent x is in -4 <= x < P ("0.0123", "12.5", "-3"), otherwise d.ddde±XX
- * ("1.5e-05", "3.4028235e+38"). Returns 0 for NaN and ±inf. A 7-digit text such as
- * Python's format(v, ".7g") writes, read into a float32, is written back as the same
- * text 99.9 % of the time (a few 7-digit decimals share one float32).
- */
-size_t LabanNumberFormatSignificant(float value, char *out, size_t capacity);
 
 /** Decimal, '-' for negative values. */
 size_t LabanNumberFormatInt32(int32_t value, char *out, size_t capacity);

@@ -44,7 +44,8 @@ static int Fields(const LabanCalibrationSet *const set, const int version, char 
         if (version == 1 && i >= 3 && i < 12) {
             continue;
         }
-        LabanNumberFormatSignificant(LabanCalibrationSetGetNumber(set, i), fields[count++], 40);
+        /* 9 significant digits: the float32 again, read correctly rounded */
+        snprintf(fields[count++], 40, "%.9g", (double)LabanCalibrationSetGetNumber(set, i));
     }
     return count;
 }

@@ -1,8 +1,8 @@
-/* LabanNumber: decimal text to float32 against glibc's strtof (correctly rounded) and
- * against (float)strtod (numpy's float32(float(text))), edge cases and junk; the
- * significant-digit form read back to the same bits and checked against printf's %g;
- * the fixed form against the float's exact value scaled in long double (64-bit
- * mantissa: m·10^d is exact there) and rounded half away from zero; integers. */
+/* LabanNumber: decimal text to float32 against the C library's strtof (correctly
+ * rounded) and against (float)strtod (numpy's float32(float(text))) on seeded random
+ * texts, edge cases and junk; the fixed form against the float's exact value scaled in
+ * long double (64-bit mantissa on the host: m·10^d is exact there) and rounded to
+ * nearest, ties to even (printf's %.Nf); integers against printf. */
 #include <float.h>
 #include <stdlib.h>
 #include <string.h>
@@ -130,6 +130,7 @@ static void CompareWithStrtof(const int digits, const int low, const int high, c
         if (ulps > maxUlps) {
             fprintf(stderr, "%s: %s -> %.9g, strtof %.9g\n", label, text, (double)value, (double)expected);
         }
+        CHECK(ulps <= 1u); /* the contract: within one step of the correctly rounded float */
         CHECK(ulps <= maxUlps);
         doubleRoundingDiffers += (float)strtod(text, NULL) != value;
     }
@@ -146,103 +147,13 @@ static void TestAgainstStrtof(void) {
     CompareWithStrtof(20, -40, 38, 20000, 1, "20 digits (cut to 9), 1e-40..1e38");
 }
 
-/* printf's %.Pg of the float, with glibc's exponent (at least two digits, as ours). */
-static void PrintG(const float value, const int precision, char *const text, const size_t size) {
-    snprintf(text, size, "%.*g", precision, (double)value);
-}
-
-static void CheckSignificant(const float value) {
-    char text[LABAN_NUMBER_SIGNIFICANT_MAX + 1];
-    const size_t length = LabanNumberFormatSignificant(value, text, sizeof text);
-    CHECK(length > 0 && length <= LABAN_NUMBER_SIGNIFICANT_MAX && strlen(text) == length);
-    float back = 0.0f;
-    CHECK(LabanNumberRead(text, length, &back) == LABAN_NUMBER_OK);
-    if (Bits(back) != Bits(value)) {
-        fprintf(stderr, "significant: %08x -> %s -> %08x\n", (unsigned)Bits(value), text, (unsigned)Bits(back));
-    }
-    CHECK(Bits(back) == Bits(value));
-    CHECK(strtof(text, NULL) == value); /* the text is right by glibc too */
-    /* The same text as printf's %g (exact, ties to even) at the first of 7, 8, 9 digits
-     * that reads back. */
-    char reference[40];
-    for (int precision = 7; precision <= 9; precision++) {
-        PrintG(value, precision, reference, sizeof reference);
-        if (strtof(reference, NULL) == value || precision == 9) {
-            break;
-        }
-    }
-    if (strcmp(text, reference) != 0) {
-        fprintf(stderr, "significant differs from %%g: %s (ours) %s (printf)\n", text, reference);
-    }
-    CHECK(strcmp(text, reference) == 0);
-}
-
-static void TestSignificant(void) {
-    const struct {
-        float value;
-        const char *text;
-    } cases[] = {
-        {0.0f, "0"},          {-0.0f, "-0"},           {1.0f, "1"},
-        {0.1f, "0.1"},        {-12.5f, "-12.5"},       {1e-5f, "1e-05"},
-        {1.5e-5f, "1.5e-05"}, {0.0001f, "0.0001"},     {123456.7f, "123456.7"},
-        {1e7f, "1e+07"},      {12345678.0f, "12345678"}, {123456792.0f, "1.2345679e+08"},
-        {1e10f, "1e+10"},     {FLT_MAX, "3.4028235e+38"}, {FLT_MIN, "1.1754944e-38"},
-        {1.4e-45f, "1.401298e-45"}, {16777216.0f, "16777216"}, {0.3f, "0.3"},
-        {1.0268f, "1.0268"},  {-13.64f, "-13.64"},
-    };
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        char text[LABAN_NUMBER_SIGNIFICANT_MAX + 1];
-        LabanNumberFormatSignificant(cases[i].value, text, sizeof text);
-        if (strcmp(text, cases[i].text) != 0) {
-            fprintf(stderr, "significant %.9g: %s, expected %s\n", (double)cases[i].value, text, cases[i].text);
-        }
-        CHECK(strcmp(text, cases[i].text) == 0);
-    }
-    char text[LABAN_NUMBER_SIGNIFICANT_MAX + 1] = "x";
-    CHECK(LabanNumberFormatSignificant(NAN, text, sizeof text) == 0 && text[0] == '\0');
-    text[0] = 'x';
-    CHECK(LabanNumberFormatSignificant(-INFINITY, text, sizeof text) == 0 && text[0] == '\0');
-    text[0] = 'x';
-    CHECK(LabanNumberFormatSignificant(-12.5f, text, 5) == 0 && text[0] == '\0'); /* "-12.5" needs 6 */
-    CHECK(LabanNumberFormatSignificant(-12.5f, text, 6) == 5);
-    CHECK(LabanNumberFormatSignificant(-12.5f, text, 0) == 0);
-
-    LabanTestRandom random = {0x2545F4914F6CDD1Dull};
-    const int count = 40000;
-    for (int i = 0; i < count; i++) {
-        /* every finite float32 alike: random bit patterns */
-        uint32_t bits = (uint32_t)NextRandom(&random);
-        if ((bits & 0x7F800000u) == 0x7F800000u) {
-            bits ^= 0x40000000u;
-        }
-        CheckSignificant(FromBits(bits));
-    }
-    int same = 0;
-    for (int i = 0; i < count; i++) {
-        /* calibration values: 7 digits, 1e-6..1e4, read as a float32 and written again */
-        char seven[32];
-        snprintf(seven, sizeof seven, "%.7g",
-                 LabanTestUniform(&random, -1.0, 1.0) * pow(10.0, LabanTestUniform(&random, -6, 4)));
-        float value;
-        CHECK(Read(seven, &value) == LABAN_NUMBER_OK);
-        CheckSignificant(value);
-        char again[LABAN_NUMBER_SIGNIFICANT_MAX + 1];
-        LabanNumberFormatSignificant(value, again, sizeof again);
-        same += strcmp(again, seven) == 0;
-    }
-    printf("significant: %d of %d 7-digit texts (%%.7g, 1e-6..1e4) come back as the same text\n", same, count);
-    CHECK(same >= count * 99 / 100);
-    printf("significant: %d random float32 and %d float32 of 7-digit text read back exactly, as printf's %%g\n", count,
-           count);
-}
-
 /* Reference: the float's exact value times 10^d in long double, rounded half away. */
 static void FixedReference(const float value, const int decimals, char *const text, const size_t size) {
     long double scaled = (long double)value;
     for (int i = 0; i < decimals; i++) {
         scaled *= 10.0L;
     }
-    const long double rounded = roundl(fabsl(scaled));
+    const long double rounded = rintl(fabsl(scaled)); /* to nearest, ties to even */
     if (!(rounded <= 2147483647.0L)) {
         text[0] = '\0';
         return;
@@ -267,7 +178,8 @@ static void TestFixed(void) {
         const char *text;
     } cases[] = {
         {12.345f, 2, "12.35"},  {-12.345f, 2, "-12.35"}, {-0.001f, 2, "0.00"},  {-0.0f, 2, "0.00"},
-        {0.0f, 0, "0"},         {0.125f, 2, "0.13"},     {-0.125f, 2, "-0.13"}, {2.5f, 0, "3"},
+        {0.0f, 0, "0"},         {0.125f, 2, "0.12"},     {-0.375f, 2, "-0.38"}, {2.5f, 0, "2"},
+        {3.5f, 0, "4"},         {-0.5f, 0, "0"},         {1.4e-45f, 9, "0.000000000"}, {0.9999999f, 0, "1"},
         {0.05f, 2, "0.05"},     {359.996f, 2, "360.00"}, {5.0f, 3, "5.000"},    {1e-9f, 9, "0.000000001"},
         {2147483520.0f, 0, "2147483520"}, {-2.0f, 9, "-2.000000000"}, {0.3f, 9, "0.300000012"},
     };
@@ -347,7 +259,6 @@ static void TestIntegers(void) {
 int main(void) {
     TestEdgeCases();
     TestAgainstStrtof();
-    TestSignificant();
     TestFixed();
     TestIntegers();
     return LabanTestFinish("test_number");
