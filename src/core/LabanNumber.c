@@ -28,21 +28,39 @@ static uint8_t MultiplyAdd(uint8_t *const m, const uint8_t factor, uint8_t add) 
     return add;
 }
 
+/* M = floor(M / divisor); returns the remainder. */
+static uint8_t Divide(uint8_t *const m, const uint8_t divisor) {
+    uint16_t remainder = 0;
+    for (uint8_t i = LABAN_NUMBER_BYTES; i-- > 0;) {
+        remainder = (uint16_t)((remainder << 8) | m[i]);
+        m[i] = (uint8_t)(remainder / divisor);
+        remainder %= divisor;
+    }
+    return (uint8_t)remainder;
+}
+
+/* M >>= 1; returns the bit shifted out. */
+static uint8_t ShiftRight(uint8_t *const m) {
+    uint8_t carry = 0;
+    for (uint8_t i = LABAN_NUMBER_BYTES; i-- > 0;) {
+        const uint8_t out = m[i] & 1u;
+        m[i] = (uint8_t)((m[i] >> 1) | (carry << 7));
+        carry = out;
+    }
+    return carry;
+}
+
 /* M·2^e·10^k (M nonzero) as M·2^e with M in [2^55, 2^56); returns nonzero when a
  * nonzero part was cut off (the exact value is then above M·2^e). */
 static uint8_t Scale(uint8_t *const m, int16_t *const exponent, int16_t k) {
     int16_t e = (int16_t)(*exponent + k); /* the 2^k of 10^k */
     uint8_t sticky = 0;
     for (;;) {
-        while (m[LABAN_NUMBER_BYTES - 1] != 0) { /* down a byte */
-            sticky |= m[0];
-            memmove(m, m + 1, LABAN_NUMBER_BYTES - 1);
-            m[LABAN_NUMBER_BYTES - 1] = 0;
-            e = (int16_t)(e + 8);
+        for (; m[LABAN_NUMBER_BYTES - 1] != 0; e++) {
+            sticky |= ShiftRight(m);
         }
-        while (m[LABAN_NUMBER_BYTES - 2] < 0x80u) {
+        for (; m[LABAN_NUMBER_BYTES - 2] < 0x80u; e--) {
             (void)MultiplyAdd(m, 2, 0);
-            e--;
         }
         if (k == 0) {
             break;
@@ -51,13 +69,7 @@ static uint8_t Scale(uint8_t *const m, int16_t *const exponent, int16_t k) {
             (void)MultiplyAdd(m, 5, 0); /* below 2^59: the top byte takes it */
             k--;
         } else {
-            uint16_t remainder = 0;
-            for (uint8_t i = LABAN_NUMBER_BYTES; i-- > 0;) {
-                remainder = (uint16_t)((remainder << 8) | m[i]);
-                m[i] = (uint8_t)(remainder / 5u);
-                remainder %= 5u;
-            }
-            sticky |= (uint8_t)remainder;
+            sticky |= Divide(m, 5);
             k++;
         }
     }
@@ -65,37 +77,18 @@ static uint8_t Scale(uint8_t *const m, int16_t *const exponent, int16_t k) {
     return sticky;
 }
 
-/* M·2^e·10^k (M nonzero; sticky: a nonzero part below M already cut off) rounded to
- * a multiple of 2^lsb, to nearest, ties to even: lsb 0 for an integer, or, for a
- * float32, 23 below the value's top bit but not below 2^-149 (a subnormal's last bit).
- * Returns the multiple, *exponent = lsb (or the weight of the result's bit 0, above 0,
- * when an integer would take more than 32 bits). */
-static uint32_t Round(uint8_t *const m, int16_t *const exponent, const int16_t k, uint8_t sticky,
-                      const bool toFloat) {
-    sticky |= Scale(m, exponent, k);
-    sticky |= (uint8_t)(m[0] | m[1] | m[2]);
-    uint32_t r = 0; /* M's top 32 bits: bits 24..55 */
-    for (uint8_t i = LABAN_NUMBER_BYTES - 1; i-- > 3;) {
-        r = (r << 8) | m[i];
-    }
-    int16_t e = (int16_t)(*exponent + 24); /* the weight of r's bit 0 */
-    int16_t lsb = 0;
-    if (toFloat) {
-        lsb = (int16_t)(e < -157 ? -149 : e + 8);
-    }
-    bool guard = false;
+/* M·2^e rounded to a multiple of 2^lsb (lsb >= e), to nearest, ties to even; sticky:
+ * a nonzero part below M already cut off. M becomes the multiple. */
+static void Round(uint8_t *const m, int16_t e, const int16_t lsb, uint8_t sticky) {
+    uint8_t guard = 0;
     for (; e < lsb; e++) {
         sticky |= guard;
-        guard = (r & 1u) != 0;
-        r >>= 1;
+        guard = ShiftRight(m);
     }
-    *exponent = e;
-    return r + (guard && (sticky != 0 || (r & 1u) != 0));
+    (void)MultiplyAdd(m, 1, (uint8_t)(guard & (sticky != 0 ? 1u : m[0])));
 }
 
 /* --- reading --------------------------------------------------------------------- */
-
-static bool IsDigit(const char c) { return c >= '0' && c <= '9'; }
 
 LabanNumberStatus LabanNumberRead(const char *const text, const size_t length, float *const value) {
     const char *p = text;
@@ -116,70 +109,66 @@ LabanNumberStatus LabanNumberRead(const char *const text, const size_t length, f
     uint8_t m[LABAN_NUMBER_BYTES] = {0}; /* the first 19 significant digits */
     uint8_t kept = 0;
     int16_t exponent10 = 0; /* of m's last digit */
+    int16_t exponent = 0;   /* after the 'e' */
     uint8_t sticky = 0;     /* a nonzero digit after the 19 kept */
-    uint8_t seen = 0;       /* 1: a digit; 2: the point */
+    uint8_t seen = 0;       /* 1: a digit; 2: the point; 4: the 'e'; 8: a digit after it; 16: its '-' */
     for (; p != end; p++) {
-        if (*p == '.' && seen < 2u) {
-            seen |= 2u;
-            continue;
-        }
-        if (!IsDigit(*p)) {
-            break;
-        }
         const uint8_t digit = (uint8_t)(*p - '0');
-        if (kept < 19 && (kept | digit) != 0) {
-            (void)MultiplyAdd(m, 10, digit);
-            kept++;
-        } else if (kept != 0) { /* past the 19th digit */
-            sticky |= digit;
-            exponent10++;
-        }
-        if (seen >= 2u) {
-            exponent10--;
-        }
-        if ((uint16_t)(exponent10 + 2000) > 4000u) {
-            return LABAN_NUMBER_SYNTAX; /* thousands of digits: not a number anyone wrote */
-        }
-        seen |= 1u;
-    }
-    if ((seen & 1u) == 0) {
-        return LABAN_NUMBER_SYNTAX;
-    }
-    if (p != end && (*p | 0x20) == 'e') {
-        bool negative = false;
-        if (++p != end && (*p == '+' || *p == '-')) {
-            negative = *p++ == '-';
-        }
-        if (p == end || !IsDigit(*p)) {
+        if (digit < 10u) {
+            if (seen & 4u) {
+                seen |= 8u;
+                if (exponent < 1000) { /* beyond any float: kept from overflowing */
+                    exponent = (int16_t)(exponent * 10 + digit);
+                }
+                continue;
+            }
+            seen |= 1u;
+            if (kept < 19 && (kept | digit) != 0) {
+                (void)MultiplyAdd(m, 10, digit);
+                kept++;
+            } else if (kept != 0) { /* past the 19th digit */
+                sticky |= digit;
+                exponent10++;
+            }
+            if (seen & 2u) {
+                exponent10--;
+            }
+            if ((uint16_t)(exponent10 + 2000) > 4000u) {
+                return LABAN_NUMBER_SYNTAX; /* thousands of digits: not a number anyone wrote */
+            }
+        } else if (*p == '.' && seen < 2u) {
+            seen |= 2u;
+        } else if ((*p | 0x20) == 'e' && (seen & 5u) == 1u) {
+            seen |= 4u;
+            if (p + 1 != end && (p[1] == '+' || p[1] == '-')) {
+                seen |= *++p == '-' ? 16u : 0u;
+            }
+        } else {
             return LABAN_NUMBER_SYNTAX;
         }
-        int16_t exponent = 0;
-        for (; p != end && IsDigit(*p); p++) {
-            if (exponent < 1000) { /* beyond any float: kept from overflowing */
-                exponent = (int16_t)(exponent * 10 + (*p - '0'));
-            }
-        }
-        exponent10 = (int16_t)(exponent10 + (negative ? -exponent : exponent));
     }
-    if (p != end) {
-        return LABAN_NUMBER_SYNTAX;
+    if ((seen & 1u) == 0 || (seen & 12u) == 4u) {
+        return LABAN_NUMBER_SYNTAX; /* no digit, or none after the 'e' */
     }
+    exponent10 = (int16_t)(exponent10 + (seen & 16u ? -exponent : exponent));
     /* below 10^-65 (m < 10^19): under half the smallest subnormal, zero */
     if (kept != 0 && exponent10 >= -65) {
         if (exponent10 > 38) {
             return LABAN_NUMBER_NOT_FINITE; /* at least 1e39 */
         }
-        int16_t exponent = 0;
-        const uint32_t mantissa = Round(m, &exponent, exponent10, sticky, true);
-        /* mantissa·2^exponent: ((exponent + 150) << 23) + (mantissa - 2^23) for a normal
-         * number; a mantissa rounded up to 2^24 carries into the exponent, a subnormal
-         * (exponent -149) rounded up to 2^23 becomes the smallest normal number: all by
-         * the same addition. */
-        const uint32_t magnitude = ((uint32_t)(exponent + 149) << 23) + mantissa;
-        if (magnitude >= 0x7F800000ul) {
+        int16_t e = 0;
+        sticky |= Scale(m, &e, exponent10);
+        /* 24 bits, 23 below the top one (M's bit 55), but none below 2^-149 */
+        const int16_t lsb = (int16_t)(e < -181 ? -149 : e + 32);
+        Round(m, e, lsb, sticky);
+        /* ((lsb + 150) << 23) + (M - 2^23) for a normal number; an M rounded up to 2^24
+         * carries into the exponent, a subnormal (lsb -149) rounded up to 2^23 becomes
+         * the smallest normal number: all by the same addition. */
+        const uint16_t top = (uint16_t)(((uint16_t)m[3] << 8 | m[2]) + ((uint16_t)(lsb + 149) << 7));
+        if (top >= 0x7F80u) {
             return LABAN_NUMBER_NOT_FINITE;
         }
-        bits |= magnitude;
+        bits |= (uint32_t)top << 16 | (uint16_t)((uint16_t)m[1] << 8 | m[0]);
     }
     memcpy(value, &bits, sizeof *value);
     return LABAN_NUMBER_OK;
@@ -228,25 +217,32 @@ size_t LabanNumberFormatFixed(const float value, const uint8_t decimals, char *c
     uint32_t bits;
     memcpy(&bits, &value, sizeof bits);
     const uint8_t biased = (uint8_t)(bits >> 23);
-    uint32_t scaled = 0;
     if (decimals > LABAN_NUMBER_DECIMALS_MAX || biased == 0xFFu) {
         return Nothing(out, capacity);
     }
+    /* |value| = M·2^e: the float's 24 bits in M's bytes 4..6 */
+    uint8_t m[LABAN_NUMBER_BYTES] = {0};
+    m[4] = (uint8_t)bits;
+    m[5] = (uint8_t)(bits >> 8);
+    m[6] = (uint8_t)((bits >> 16) & 0x7Fu);
+    int16_t e = -181;
+    if (biased != 0) {
+        m[6] |= 0x80u;
+        e = (int16_t)(biased - 182);
+    }
     if ((bits & 0x7FFFFFFFul) != 0) {
-        /* |value| = M·2^e, the float's 24 bits in M's bytes 4..6 */
-        uint8_t m[LABAN_NUMBER_BYTES] = {0};
-        m[4] = (uint8_t)bits;
-        m[5] = (uint8_t)(bits >> 8);
-        m[6] = (uint8_t)((bits >> 16) & 0x7Fu);
-        int16_t e = -181;
-        if (biased != 0) {
-            m[6] |= 0x80u;
-            e = (int16_t)(biased - 182);
+        const uint8_t sticky = Scale(m, &e, (int16_t)decimals);
+        if (e > -25) {
+            return Nothing(out, capacity); /* at least 2^55·2^-24 */
         }
-        scaled = Round(m, &e, (int16_t)decimals, 0, false);
-        if (e > 0 || scaled > 0x7FFFFFFFul) {
-            return Nothing(out, capacity);
+        Round(m, e, 0, sticky);
+        if ((m[3] & 0x80u) != 0) {
+            return Nothing(out, capacity); /* 2^31 */
         }
+    }
+    uint32_t scaled = 0;
+    for (uint8_t i = 4; i-- > 0;) {
+        scaled = (scaled << 8) | m[i];
     }
     return WriteDecimal(scaled, scaled != 0 && (bits >> 31) != 0, decimals, out, capacity);
 }
