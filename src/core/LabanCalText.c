@@ -6,6 +6,7 @@
 
 #include <string.h>
 
+#include "LabanConfig.h"
 #include "LabanNumber.h"
 
 enum {
@@ -86,52 +87,74 @@ static LabanCalTextError ReadField(LabanCalText *const parser) {
     return LABAN_CALTEXT_ERROR_NONE;
 }
 
-static bool Within(const float value, const float low, const float high) { return value >= low && value <= high; }
+/* The bounds of LabanCalText.h, as keys (see Within), low and high, by kind of value. */
+enum { BOUND_GYRO, BOUND_ACCEL, BOUND_MAG, BOUND_DIAGONAL, BOUND_CROSS, BOUND_DETERMINANT, BOUND_DECLINATION, BOUND_FIELD };
+static const int32_t bounds[][2] LABAN_FLASH = {
+    {-0x420BA05Cl, 0x420BA05Cl}, /* ±34.9066f rad/s: 2000 °/s */
+    {-0x431CE80Al, 0x431CE80Al}, /* ±156.9064f m/s²: 16 g */
+    {-0x444A8000l, 0x444A8000l}, /* ±810.0f µT: 8.1 Ga */
+    {0x3F000000l, 0x40000000l},  /* 0.5f..2.0f */
+    {-0x3F000000l, 0x3F000000l}, /* ±0.5f */
+    {0x3E000000l, 0x41000000l},  /* 0.125f..8.0f */
+    {-0x43340000l, 0x43340000l}, /* ±180.0f */
+    {0, 0x447A0000l},            /* 0..1000.0f */
+};
 
-/* A matrix a calibration can be (LabanCalText.h says why these bounds). */
-static bool MatrixUsable(const LabanMatrix3 *const matrix) {
-    const float(*const m)[3] = matrix->m;
-    for (uint8_t i = 0; i < 3; i++) {
-        for (uint8_t j = 0; j < 3; j++) {
-            if (!(i == j ? Within(m[i][j], 0.5f, 2.0f) : Within(m[i][j], -0.5f, 0.5f))) {
-                return false;
-            }
-        }
+/* The float at `value` within bounds[kind]. A float's key is its order among all
+ * finite floats as an int32 (-0 and +0 both 0): integer comparisons only. */
+static bool Within(const void *const value, const uint8_t kind) {
+    uint32_t bits;
+    memcpy(&bits, value, sizeof bits);
+    int32_t key = (int32_t)(bits & 0x7FFFFFFFul);
+    if ((bits >> 31) != 0) {
+        key = -key;
     }
-    const float determinant = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                              m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                              m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    return Within(determinant, 0.125f, 8.0f);
+    int32_t bound[2];
+    for (uint8_t i = 0; i < sizeof bound; i++) {
+        ((uint8_t *)bound)[i] = LABAN_FLASH_BYTE((const uint8_t *)bounds[kind] + i);
+    }
+    return key >= bound[0] && key <= bound[1];
 }
 
-/* The values of a complete line, in the line's order: the first bad one, or NONE. */
-static LabanCalTextError CheckValues(LabanCalText *const parser, uint8_t *const field) {
-    const LabanCalibrationSet *const set = &parser->set;
-    for (uint8_t s = 0; s < 3; s++) {
-        const LabanSensorCalibration *const sensor =
-            s == 0 ? &set->gyroscope : (s == 1 ? &set->accelerometer : &set->magnetometer);
-        /* Largest full scales: 2000 °/s in rad/s, 16 g in m/s², 8.1 Ga in µT (no
-         * table: a constant array would sit in the AVR's RAM). */
-        const float limit = s == 0 ? 34.9066f : (s == 1 ? 156.9064f : 810.0f);
-        const uint8_t first = (uint8_t)(12u * s); /* the sensor's first number */
-        for (uint8_t i = 0; i < 3; i++) {
-            if (!Within(LabanCalibrationSetGetNumber(set, (uint8_t)(first + i)), -limit, limit)) {
-                *field = FieldOfNumber(parser, (uint8_t)(first + i));
-                return LABAN_CALTEXT_ERROR_RANGE;
+/* The values of a complete line: the first bad one in the line's order (*number the
+ * set's number at fault, or its matrix's first), or NONE. The set's floats are read
+ * in their documented order (LabanCalibration.h): a sensor's offset (3) and matrix (9)
+ * at 12 per sensor, number n the float n but for the soft iron's (both halves of the
+ * symmetric matrix are checked, the same values), the declination float 36 (number
+ * 33), the field 37 (number 34). */
+static LabanCalTextError CheckValues(const LabanCalText *const parser, uint8_t *const number) {
+    const uint8_t *const floats = (const uint8_t *)&parser->set;
+    for (uint8_t f = 0; f < 38; f++) {
+        const uint8_t sensor = (uint8_t)(f / 12u);
+        const uint8_t place = (uint8_t)(f % 12u); /* 0..2 the offset, 3..11 the matrix */
+        uint8_t kind = sensor; /* an offset's bounds */
+        *number = f;
+        if (sensor == 3) {
+            kind = (uint8_t)(BOUND_DECLINATION + place);
+            *number = (uint8_t)(33u + place);
+        } else if (place >= 3u) {
+            kind = (place - 3u) % 4u == 0 ? BOUND_DIAGONAL : BOUND_CROSS;
+            *number = (uint8_t)(f - place + 3u);
+        }
+        if (!Within(floats + 4u * f, kind)) {
+            return kind <= BOUND_MAG || kind >= BOUND_DECLINATION ? LABAN_CALTEXT_ERROR_RANGE
+                                                                   : LABAN_CALTEXT_ERROR_MATRIX;
+        }
+        if (place == 11u) {
+            /* a matrix a calibration can be: its determinant (LabanCalText.h) */
+            LabanMatrix3 matrix;
+            memcpy(&matrix, floats + 4u * (f - 8u), sizeof matrix);
+            const float(*const m)[3] = matrix.m;
+            float determinant = 0.0f;
+            for (uint8_t i = 0; i < 3; i++) {
+                const uint8_t a = (uint8_t)(i == 2 ? 0 : i + 1);
+                const uint8_t b = (uint8_t)(i == 0 ? 2 : i - 1);
+                determinant += m[0][i] * (m[1][a] * m[2][b] - m[1][b] * m[2][a]);
+            }
+            if (!Within(&determinant, BOUND_DETERMINANT)) {
+                return LABAN_CALTEXT_ERROR_MATRIX;
             }
         }
-        if (!MatrixUsable(&sensor->matrix)) {
-            *field = FieldOfNumber(parser, (uint8_t)(first + 3u));
-            return LABAN_CALTEXT_ERROR_MATRIX;
-        }
-    }
-    if (!Within(set->declinationDeg, -180.0f, 180.0f)) {
-        *field = FieldOfNumber(parser, 33);
-        return LABAN_CALTEXT_ERROR_RANGE;
-    }
-    if (!Within(set->fieldUt, 0.0f, 1000.0f)) {
-        *field = FieldOfNumber(parser, 34);
-        return LABAN_CALTEXT_ERROR_RANGE;
     }
     return LABAN_CALTEXT_ERROR_NONE;
 }
@@ -175,11 +198,13 @@ LabanCalTextStatus LabanCalTextPush(LabanCalText *const parser, const char chara
     const uint8_t fields = FieldCount(parser); /* before the checksum (38 until the version is read) */
     if (parser->phase == PHASE_CHECKSUM) {
         if (character == '\n' && parser->length == 2) {
-            uint8_t field = fields;
-            const LabanCalTextError error =
-                parser->checksum != parser->sum ? LABAN_CALTEXT_ERROR_CHECKSUM : CheckValues(parser, &field);
+            if (parser->checksum != parser->sum) {
+                return Fail(parser, LABAN_CALTEXT_ERROR_CHECKSUM, fields);
+            }
+            uint8_t number;
+            const LabanCalTextError error = CheckValues(parser, &number);
             if (error != LABAN_CALTEXT_ERROR_NONE) {
-                return Fail(parser, error, field);
+                return Fail(parser, error, FieldOfNumber(parser, number));
             }
             parser->phase = PHASE_DONE;
             return LABAN_CALTEXT_DONE;
