@@ -8,13 +8,15 @@
 
 #include "LabanConfig.h"
 #include "LabanNumber.h"
+#include "LabanVector.h"
 
 enum {
+    /* the end ones first, numbered as the status they give (LabanCalTextGetStatus) */
+    PHASE_DONE = LABAN_CALTEXT_DONE,
+    PHASE_ERROR = LABAN_CALTEXT_ERROR,
     PHASE_START,    /* before the '$' */
     PHASE_FIELDS,   /* between '$' and '*' */
     PHASE_CHECKSUM, /* after '*': `length` hex digits of HH so far */
-    PHASE_DONE,
-    PHASE_ERROR,
 };
 
 #define FIELD_VERSION 1u
@@ -24,9 +26,10 @@ enum {
 /* Numbers of a version-1 line: 26, the gyroscope matrix (9) missing. */
 #define VERSION1_NUMBERS (LABAN_CALIBRATION_NUMBERS - 9u)
 
-static LabanCalTextStatus Fail(LabanCalText *const parser, const LabanCalTextError error, const uint8_t field) {
+/* Any fault in field 0 means the line is not "$LBCAL," at all. */
+static LabanCalTextStatus Fail(LabanCalText *const parser, const uint8_t error, const uint8_t field) {
     parser->phase = PHASE_ERROR;
-    parser->error = (uint8_t)error;
+    parser->error = (uint8_t)(field == 0 ? LABAN_CALTEXT_ERROR_START : error);
     parser->field = field;
     return LABAN_CALTEXT_ERROR;
 }
@@ -47,43 +50,53 @@ static uint8_t FieldOfNumber(const LabanCalText *const parser, const uint8_t num
 }
 
 /* The field just ended (at ',' or '*'): LABAN_CALTEXT_ERROR_NONE or why not. */
-static LabanCalTextError ReadField(LabanCalText *const parser) {
+static uint8_t ReadField(LabanCalText *const parser) {
     const char *const text = parser->text;
     const uint8_t length = parser->length;
-    if (parser->field == 0) {
-        /* letter by letter: a string constant would sit in the AVR's RAM */
-        return length == 5 && text[0] == 'L' && text[1] == 'B' && text[2] == 'C' && text[3] == 'A' && text[4] == 'L'
-                   ? LABAN_CALTEXT_ERROR_NONE
-                   : LABAN_CALTEXT_ERROR_START;
-    }
-    if (parser->field == FIELD_VERSION) {
-        if (length != 1 || (text[0] != '1' && text[0] != '2')) {
-            return LABAN_CALTEXT_ERROR_VERSION;
+    const uint8_t field = parser->field;
+    if (field == 0) {
+        static const char tag[5] LABAN_FLASH = {'L', 'B', 'C', 'A', 'L'};
+        if (length != sizeof tag) {
+            return LABAN_CALTEXT_ERROR_START;
         }
-        parser->version = (uint8_t)(text[0] - '0');
+        for (uint8_t i = 0; i < sizeof tag; i++) {
+            if ((uint8_t)text[i] != LABAN_FLASH_BYTE(&tag[i])) {
+                return LABAN_CALTEXT_ERROR_START;
+            }
+        }
         return LABAN_CALTEXT_ERROR_NONE;
     }
-    if (parser->field == FIELD_FLAGS) {
-        uint16_t flags = 0;
+    if (field < FIELD_NUMBERS) {
+        /* the version or the flags: decimal digits only, 0xFF when not that or above 99 */
+        uint8_t small = length != 0 ? 0u : 0xFFu;
         for (uint8_t i = 0; i < length; i++) {
-            if (text[i] < '0' || text[i] > '9' || flags > 255u) {
+            const uint8_t digit = (uint8_t)(text[i] - '0');
+            if (digit > 9u || small > 9u) {
+                small = 0xFFu;
+                break;
+            }
+            small = (uint8_t)(small * 10u + digit);
+        }
+        if (field == FIELD_VERSION) {
+            if (length != 1 || (uint8_t)(small - 1u) > 1u) {
+                return LABAN_CALTEXT_ERROR_VERSION;
+            }
+            parser->version = small;
+        } else {
+            if ((small & (uint8_t)~(parser->version == 1 ? 0x0Fu : LABAN_CALIBRATION_ALL)) != 0) {
                 return LABAN_CALTEXT_ERROR_FLAGS;
             }
-            flags = (uint16_t)(flags * 10u + (uint8_t)(text[i] - '0'));
+            parser->set.flags = small;
         }
-        const uint8_t allowed = parser->version == 1 ? 0x0Fu : LABAN_CALIBRATION_ALL;
-        if (length == 0 || (flags & (uint16_t)~allowed) != 0) {
-            return LABAN_CALTEXT_ERROR_FLAGS;
-        }
-        parser->set.flags = (uint8_t)flags;
         return LABAN_CALTEXT_ERROR_NONE;
     }
     float value;
     const LabanNumberStatus status = LabanNumberRead(text, length, &value);
     if (status != LABAN_NUMBER_OK) {
-        return status == LABAN_NUMBER_NOT_FINITE ? LABAN_CALTEXT_ERROR_NOT_FINITE : LABAN_CALTEXT_ERROR_NUMBER;
+        /* SYNTAX, NOT_FINITE: ERROR_NUMBER, ERROR_NOT_FINITE, in the same order */
+        return (uint8_t)(LABAN_CALTEXT_ERROR_NUMBER - LABAN_NUMBER_SYNTAX + status);
     }
-    LabanCalibrationSetSetNumber(&parser->set, NumberIndex(parser, parser->field), value);
+    LabanCalibrationSetSetNumber(&parser->set, NumberIndex(parser, field), value);
     return LABAN_CALTEXT_ERROR_NONE;
 }
 
@@ -122,41 +135,38 @@ static bool Within(const void *const value, const uint8_t kind) {
  * at 12 per sensor, number n the float n but for the soft iron's (both halves of the
  * symmetric matrix are checked, the same values), the declination float 36 (number
  * 33), the field 37 (number 34). */
-static LabanCalTextError CheckValues(const LabanCalText *const parser, uint8_t *const number) {
+static uint8_t CheckValues(const LabanCalText *const parser, uint8_t *const number) {
     const uint8_t *const floats = (const uint8_t *)&parser->set;
-    for (uint8_t f = 0; f < 38; f++) {
-        const uint8_t sensor = (uint8_t)(f / 12u);
-        const uint8_t place = (uint8_t)(f % 12u); /* 0..2 the offset, 3..11 the matrix */
-        uint8_t kind = sensor; /* an offset's bounds */
-        *number = f;
-        if (sensor == 3) {
-            kind = (uint8_t)(BOUND_DECLINATION + place);
-            *number = (uint8_t)(33u + place);
-        } else if (place >= 3u) {
-            kind = (place - 3u) % 4u == 0 ? BOUND_DIAGONAL : BOUND_CROSS;
-            *number = (uint8_t)(f - place + 3u);
-        }
-        if (!Within(floats + 4u * f, kind)) {
-            return kind <= BOUND_MAG || kind >= BOUND_DECLINATION ? LABAN_CALTEXT_ERROR_RANGE
-                                                                   : LABAN_CALTEXT_ERROR_MATRIX;
-        }
-        if (place == 11u) {
-            /* a matrix a calibration can be: its determinant (LabanCalText.h) */
-            LabanMatrix3 matrix;
-            memcpy(&matrix, floats + 4u * (f - 8u), sizeof matrix);
-            const float(*const m)[3] = matrix.m;
-            float determinant = 0.0f;
-            for (uint8_t i = 0; i < 3; i++) {
-                const uint8_t a = (uint8_t)(i == 2 ? 0 : i + 1);
-                const uint8_t b = (uint8_t)(i == 0 ? 2 : i - 1);
-                determinant += m[0][i] * (m[1][a] * m[2][b] - m[1][b] * m[2][a]);
+    const LabanSensorCalibration *calibration = &parser->set.gyroscope;
+    uint8_t f = 0;
+    for (uint8_t sensor = 0; sensor < 3; sensor++) {
+        for (uint8_t place = 0; place < 12; place++, f++) { /* 0..2 the offset, 3..11 the matrix */
+            uint8_t kind = sensor; /* an offset's bounds */
+            *number = f;
+            if (place >= 3u) {
+                kind = (place & 3u) == 3u ? BOUND_DIAGONAL : BOUND_CROSS; /* 3, 7, 11 */
+                *number = (uint8_t)(f - place + 3u);
             }
-            if (!Within(&determinant, BOUND_DETERMINANT)) {
-                return LABAN_CALTEXT_ERROR_MATRIX;
+            if (!Within(floats + 4u * f, kind)) {
+                return kind <= BOUND_MAG ? LABAN_CALTEXT_ERROR_RANGE : LABAN_CALTEXT_ERROR_MATRIX;
             }
         }
+        /* a matrix a calibration can be: its determinant, row 0 · (row 1 × row 2) */
+        const float(*const m)[3] = calibration->matrix.m;
+        float cross[3];
+        LabanVectorCross(cross, m[1], m[2]);
+        const float determinant = LabanVectorDot(m[0], cross, 3);
+        if (!Within(&determinant, BOUND_DETERMINANT)) {
+            return LABAN_CALTEXT_ERROR_MATRIX;
+        }
+        calibration = sensor == 0 ? &parser->set.accelerometer : &parser->set.magnetometer;
     }
-    return LABAN_CALTEXT_ERROR_NONE;
+    *number = 33;
+    if (!Within(&parser->set.declinationDeg, BOUND_DECLINATION)) {
+        return LABAN_CALTEXT_ERROR_RANGE;
+    }
+    *number = 34;
+    return Within(&parser->set.fieldUt, BOUND_FIELD) ? LABAN_CALTEXT_ERROR_NONE : LABAN_CALTEXT_ERROR_RANGE;
 }
 
 void LabanCalTextBegin(LabanCalText *const parser) {
@@ -173,13 +183,18 @@ static uint8_t HexValue(const char c) {
     return lower >= 'a' && lower <= 'f' ? (uint8_t)(lower - 'a' + 10) : 0xFFu;
 }
 
-LabanCalTextStatus LabanCalTextPush(LabanCalText *const parser, const char character) {
-    if (parser->phase >= PHASE_DONE) {
-        return LabanCalTextGetStatus(parser); /* swallowed, not counted */
-    }
+/* One more character taken, saturating. */
+static void Count(LabanCalText *const parser) {
     if (parser->taken < 0xFFFFu) {
         parser->taken++;
     }
+}
+
+LabanCalTextStatus LabanCalTextPush(LabanCalText *const parser, const char character) {
+    if (parser->phase <= PHASE_ERROR) {
+        return (LabanCalTextStatus)parser->phase; /* swallowed, not counted */
+    }
+    Count(parser);
     if (character == '\r') {
         return LABAN_CALTEXT_MORE;
     }
@@ -191,75 +206,73 @@ LabanCalTextStatus LabanCalTextPush(LabanCalText *const parser, const char chara
         if (character != 'L') {
             return Fail(parser, LABAN_CALTEXT_ERROR_START, 0);
         }
-        if (parser->taken < 0xFFFFu) {
-            parser->taken++; /* the '$' the caller took */
-        }
+        Count(parser); /* the '$' the caller took */
     }
     const uint8_t fields = FieldCount(parser); /* before the checksum (38 until the version is read) */
+    uint8_t error; /* a LabanCalTextError */
+    uint8_t field = parser->field;
     if (parser->phase == PHASE_CHECKSUM) {
+        field = fields;
         if (character == '\n' && parser->length == 2) {
-            if (parser->checksum != parser->sum) {
-                return Fail(parser, LABAN_CALTEXT_ERROR_CHECKSUM, fields);
-            }
             uint8_t number;
-            const LabanCalTextError error = CheckValues(parser, &number);
-            if (error != LABAN_CALTEXT_ERROR_NONE) {
-                return Fail(parser, error, FieldOfNumber(parser, number));
+            error = parser->checksum != parser->sum ? LABAN_CALTEXT_ERROR_CHECKSUM : CheckValues(parser, &number);
+            if (error == LABAN_CALTEXT_ERROR_NONE) {
+                parser->phase = PHASE_DONE;
+                return LABAN_CALTEXT_DONE;
             }
-            parser->phase = PHASE_DONE;
-            return LABAN_CALTEXT_DONE;
-        }
-        const uint8_t digit = HexValue(character);
-        if (digit == 0xFFu || parser->length == 2) {
-            return Fail(parser, LABAN_CALTEXT_ERROR_NO_CHECKSUM, fields);
-        }
-        parser->checksum = (uint8_t)((parser->checksum << 4) | digit);
-        parser->length++;
-        return LABAN_CALTEXT_MORE;
-    }
-    /* PHASE_FIELDS: any fault in field 0 means the line is not "$LBCAL," at all. */
-    const LabanCalTextError fault = parser->field == 0 ? LABAN_CALTEXT_ERROR_START : LABAN_CALTEXT_ERROR_NONE;
-    if (character == ',' || character == '*') {
-        const LabanCalTextError error = ReadField(parser);
-        if (error != LABAN_CALTEXT_ERROR_NONE) {
-            return Fail(parser, error, parser->field);
-        }
-        parser->length = 0;
-        if (character == '*') {
-            if (parser->field + 1u != fields) {
-                return Fail(parser, fault ? fault : LABAN_CALTEXT_ERROR_TOO_FEW_FIELDS, parser->field);
+            if (error != LABAN_CALTEXT_ERROR_CHECKSUM) {
+                field = FieldOfNumber(parser, number);
             }
-            parser->field++;
-            parser->phase = PHASE_CHECKSUM;
-            return LABAN_CALTEXT_MORE;
+        } else {
+            const uint8_t digit = HexValue(character);
+            error = LABAN_CALTEXT_ERROR_NO_CHECKSUM;
+            if (digit != 0xFFu && parser->length != 2) {
+                parser->checksum = (uint8_t)((parser->checksum << 4) | digit);
+                parser->length++;
+                return LABAN_CALTEXT_MORE;
+            }
         }
-        parser->sum ^= (uint8_t)character;
-        parser->field++;
-        if (parser->field >= FieldCount(parser)) {
-            return Fail(parser, LABAN_CALTEXT_ERROR_TOO_MANY_FIELDS, parser->field);
+    } else if (character == ',' || character == '*') {
+        error = ReadField(parser);
+        if (error == LABAN_CALTEXT_ERROR_NONE) {
+            parser->length = 0;
+            if (character == '*') {
+                error = LABAN_CALTEXT_ERROR_TOO_FEW_FIELDS;
+                if (field + 1u == fields) {
+                    parser->field++;
+                    parser->phase = PHASE_CHECKSUM;
+                    return LABAN_CALTEXT_MORE;
+                }
+            } else {
+                parser->sum ^= (uint8_t)character;
+                field = ++parser->field;
+                error = LABAN_CALTEXT_ERROR_TOO_MANY_FIELDS;
+                if (field < FieldCount(parser)) {
+                    return LABAN_CALTEXT_MORE;
+                }
+            }
         }
-        return LABAN_CALTEXT_MORE;
-    }
-    if (character == '\n') {
+    } else if (character == '\n') {
         /* the end before the '*': every field there but no checksum, or fewer fields */
-        return parser->field + 1u == fields
-                   ? Fail(parser, LABAN_CALTEXT_ERROR_NO_CHECKSUM, fields)
-                   : Fail(parser, fault ? fault : LABAN_CALTEXT_ERROR_TOO_FEW_FIELDS, parser->field);
+        error = LABAN_CALTEXT_ERROR_TOO_FEW_FIELDS;
+        if (field + 1u == fields) {
+            error = LABAN_CALTEXT_ERROR_NO_CHECKSUM;
+            field = fields;
+        }
+    } else if ((uint8_t)character < 0x20u || (uint8_t)character > 0x7Eu || character == '$') {
+        error = LABAN_CALTEXT_ERROR_CHARACTER;
+    } else if (parser->length == LABAN_CALTEXT_FIELD_MAX) {
+        error = LABAN_CALTEXT_ERROR_FIELD_TOO_LONG;
+    } else {
+        parser->sum ^= (uint8_t)character;
+        parser->text[parser->length++] = character;
+        return LABAN_CALTEXT_MORE;
     }
-    if ((uint8_t)character < 0x20u || (uint8_t)character > 0x7Eu || character == '$') {
-        return Fail(parser, fault ? fault : LABAN_CALTEXT_ERROR_CHARACTER, parser->field);
-    }
-    if (parser->length == LABAN_CALTEXT_FIELD_MAX) {
-        return Fail(parser, fault ? fault : LABAN_CALTEXT_ERROR_FIELD_TOO_LONG, parser->field);
-    }
-    parser->sum ^= (uint8_t)character;
-    parser->text[parser->length++] = character;
-    return LABAN_CALTEXT_MORE;
+    return Fail(parser, error, field);
 }
 
 LabanCalTextStatus LabanCalTextGetStatus(const LabanCalText *const parser) {
-    return parser->phase == PHASE_DONE ? LABAN_CALTEXT_DONE
-                                       : (parser->phase == PHASE_ERROR ? LABAN_CALTEXT_ERROR : LABAN_CALTEXT_MORE);
+    return parser->phase <= PHASE_ERROR ? (LabanCalTextStatus)parser->phase : LABAN_CALTEXT_MORE;
 }
 
 uint16_t LabanCalTextGetTaken(const LabanCalText *const parser) { return parser->taken; }

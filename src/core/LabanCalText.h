@@ -83,7 +83,8 @@ typedef enum {
 
 /** Parser state and result; plain data (about 180 bytes), all members private. */
 typedef struct {
-    LabanCalibrationSet set;              /* the numbers so far; the result after DONE */
+    /* the small members first: the AVR reaches the first 64 bytes of a struct in one
+     * instruction */
     uint16_t taken;                       /* characters taken, saturating at 65535 */
     uint8_t phase;                        /* where in the line */
     uint8_t field;                        /* index of the field being read */
@@ -93,6 +94,7 @@ typedef struct {
     uint8_t version;                      /* 0 until field 1 is read */
     uint8_t error;                        /* LabanCalTextError */
     char text[LABAN_CALTEXT_FIELD_MAX];   /* the field being read */
+    LabanCalibrationSet set;              /* the numbers so far; the result after DONE */
 } LabanCalText;
 
 /** Starts a line: forgets everything, the set to LabanCalibrationSetDefaults. */
