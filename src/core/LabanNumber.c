@@ -93,9 +93,9 @@ static void Round(uint8_t *const m, int16_t e, const int16_t lsb, uint8_t sticky
 LabanNumberStatus LabanNumberRead(const char *const text, const size_t length, float *const value) {
     const char *p = text;
     const char *const end = text + length;
-    uint32_t bits = 0; /* the sign, then the float's bits */
+    uint8_t sign = 0; /* of the float's top byte */
     if (p != end && (*p == '+' || *p == '-')) {
-        bits = *p++ == '-' ? 0x80000000ul : 0u;
+        sign = *p++ == '-' ? 0x80u : 0u;
     }
     if (end - p == 3) {
         uint32_t word = 0; /* "nan" or "inf", any case */
@@ -168,8 +168,14 @@ LabanNumberStatus LabanNumberRead(const char *const text, const size_t length, f
         if (top >= 0x7F80u) {
             return LABAN_NUMBER_NOT_FINITE;
         }
-        bits |= (uint32_t)top << 16 | (uint16_t)((uint16_t)m[1] << 8 | m[0]);
+        m[2] = (uint8_t)top;
+        m[3] = (uint8_t)(top >> 8);
+    } else {
+        memset(m, 0, 4); /* ±0 */
     }
+    m[3] |= sign;
+    const uint32_t bits =
+        (uint32_t)((uint32_t)m[3] << 24 | (uint32_t)m[2] << 16 | (uint16_t)((uint16_t)m[1] << 8 | m[0]));
     memcpy(value, &bits, sizeof *value);
     return LABAN_NUMBER_OK;
 }
@@ -216,7 +222,8 @@ static size_t WriteDecimal(uint32_t magnitude, const bool negative, const uint8_
 size_t LabanNumberFormatFixed(const float value, const uint8_t decimals, char *const out, const size_t capacity) {
     uint32_t bits;
     memcpy(&bits, &value, sizeof bits);
-    const uint8_t biased = (uint8_t)(bits >> 23);
+    const uint16_t upper = (uint16_t)(bits >> 16);
+    const uint8_t biased = (uint8_t)(upper >> 7);
     if (decimals > LABAN_NUMBER_DECIMALS_MAX || biased == 0xFFu) {
         return Nothing(out, capacity);
     }
@@ -224,7 +231,7 @@ size_t LabanNumberFormatFixed(const float value, const uint8_t decimals, char *c
     uint8_t m[LABAN_NUMBER_BYTES] = {0};
     m[4] = (uint8_t)bits;
     m[5] = (uint8_t)(bits >> 8);
-    m[6] = (uint8_t)((bits >> 16) & 0x7Fu);
+    m[6] = (uint8_t)(upper & 0x7Fu);
     int16_t e = -181;
     if (biased != 0) {
         m[6] |= 0x80u;
@@ -244,7 +251,7 @@ size_t LabanNumberFormatFixed(const float value, const uint8_t decimals, char *c
     for (uint8_t i = 4; i-- > 0;) {
         scaled = (scaled << 8) | m[i];
     }
-    return WriteDecimal(scaled, scaled != 0 && (bits >> 31) != 0, decimals, out, capacity);
+    return WriteDecimal(scaled, scaled != 0 && (upper & 0x8000u) != 0, decimals, out, capacity);
 }
 
 size_t LabanNumberFormatUint32(const uint32_t value, char *const out, const size_t capacity) {
