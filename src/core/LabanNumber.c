@@ -6,9 +6,10 @@
  * goes to e, and each factor 5 is one multiplication or one long division of M by 5,
  * byte by byte, with M renormalised to 56 significant bits after each and whatever
  * the division or a renormalisation cuts off noted as a sticky bit. So every step
- * changes the value by less than 2^-55 of itself, far below a float32's 2^-24: the
- * result is the correctly rounded one for any text a person or a program writes (see
- * LabanNumber.h), from integer operations only (the same bits on every target), and
+ * changes the value by less than 2^-55 of itself (at most 65 steps: under 2^-49 in
+ * all), far below a float32's 2^-24: the result is always within one float32 step of
+ * the correctly rounded one, and is that one but within 2^-49 of a half-way point
+ * (LabanNumber.h); from integer operations only (the same bits on every target), and
  * byte loops are what the ATmega328P runs in the least code.
  */
 #include "LabanNumber.h"

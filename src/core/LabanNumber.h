@@ -10,13 +10,15 @@
  * Reading keeps the first 19 significant digits (more are cut, the cut ones kept as a
  * sticky bit) and scales them by the power of ten in 64-bit integer arithmetic (bytes
  * on the stack, no float operation): every target computes the same bits, which the
- * calibration's fingerprint (LabanCalStore.h) relies on. The result is within one
- * float32 step of the correctly rounded value (the float32 that Python's
- * numpy.float32(text) gives) for every input, and is that value unless the text lies
- * within 2^-49 of its magnitude of a half-way point between two float32, which no test
- * has yet met (tests/c/test_number.c counts it over a million random texts);
- * subnormals included. Writing a fixed-point number works on the float's exact value
- * the same way.
+ * calibration's fingerprint (LabanCalStore.h) relies on (tests/python/
+ * test_number_parity.py holds the host and the ATmega328P to it). The result, for
+ * every input, subnormals included, is within one float32 step of the correctly
+ * rounded value (C's strtof; Python's numpy.float32(text), which reads through a
+ * double, agrees but for rare double roundings), and is that value unless the text
+ * lies within 2^-49 of its magnitude of a half-way point between two float32, which
+ * no test has met (tests/c/test_number.c counts it over 270,000 seeded random texts
+ * of 3 to 20 digits). Writing a fixed-point number works on the float's exact value
+ * the same way and is exact.
  *
  * Output. Every Format function writes its characters and a terminating NUL and
  * returns the number of characters (NUL not counted); when they do not fit in
