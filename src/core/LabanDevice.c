@@ -498,6 +498,9 @@ static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
         }
         for (uint8_t index = 0; index < batch; index++) {
             ProcessSample(device, &data[index * LABAN_SENSORS_PACKET_LENGTH]);
+            LabanDeviceServeSave(device);
+            LabanDeviceCollectInput(device); /* the 64-byte receive buffer fills in 5.6 ms at
+                                                115200 baud: about one sample's work */
         }
         packets -= batch;
     }

@@ -101,6 +101,7 @@ typedef struct {
     bool magFresh;          /**< magCounts holds a reading not yet fused */
     bool magValid;          /**< magCounts is a field (not an overflow) */
     bool inCalibration;     /**< the input is a `$LBCAL` line */
+    bool lineReady;         /**< a command line is complete, not yet carried out */
     bool calibrationFailed; /**< that line was refused: swallowed to its end */
     bool saving;            /**< store is writing */
     uint8_t savedCommand;   /**< what the save answers (0: `$LBCAL`, 1: `$LBDECL`) */

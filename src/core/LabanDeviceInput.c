@@ -31,7 +31,7 @@ static void StartSave(LabanDevice *const device, const Saved saved) {
 }
 
 /** One EEPROM byte per poll at most; the answer when the record is complete. */
-static void ServeSave(LabanDevice *const device) {
+void LabanDeviceServeSave(LabanDevice *const device) {
     if (!device->saving || !LabanCalStoreStep(&device->store)) {
         return;
     }
@@ -249,9 +249,9 @@ static void BeginCalibration(LabanDevice *const device) {
     }
 }
 
-LABAN_NOINLINE void LabanDeviceServeInput(LabanDevice *const device) {
+void LabanDeviceCollectInput(LabanDevice *const device) {
     const LabanDeviceIo *const io = device->io;
-    for (uint8_t budget = CHARACTERS_PER_POLL; budget > 0; budget--) {
+    for (uint8_t budget = CHARACTERS_PER_POLL; budget > 0 && !device->lineReady; budget--) {
         const int16_t received = io->read(io->context);
         if (received < 0) {
             break;
@@ -261,18 +261,31 @@ LABAN_NOINLINE void LabanDeviceServeInput(LabanDevice *const device) {
             CalibrationCharacter(device, character);
             continue;
         }
-        LabanCommandReader *const reader = &device->input.command;
-        const LabanCommandInput input = LabanCommandPush(reader, character);
+        const LabanCommandInput input = LabanCommandPush(&device->input.command, character);
         if (input == LABAN_COMMAND_LINE) {
-            const LabanCommand command = LabanCommandParse(reader->text, reader->length);
-            Execute(device, &command);
-            LabanCommandReaderClear(reader);
+            device->lineReady = true; /* carried out by LabanDeviceServeInput */
         } else if (input == LABAN_COMMAND_TOO_LONG) {
             LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,command longer than 63 characters: ignored"));
-            LabanCommandReaderClear(reader);
+            LabanCommandReaderClear(&device->input.command);
         } else if (input == LABAN_COMMAND_CALIBRATION) {
             BeginCalibration(device);
         }
     }
-    ServeSave(device);
+}
+
+LABAN_NOINLINE void LabanDeviceServeInput(LabanDevice *const device) {
+    for (uint8_t lines = 0; lines < 4; lines++) {
+        if (!device->lineReady) {
+            LabanDeviceCollectInput(device);
+            if (!device->lineReady) {
+                break;
+            }
+        }
+        LabanCommandReader *const reader = &device->input.command;
+        const LabanCommand command = LabanCommandParse(reader->text, reader->length);
+        Execute(device, &command);
+        LabanCommandReaderClear(reader);
+        device->lineReady = false;
+    }
+    LabanDeviceServeSave(device);
 }

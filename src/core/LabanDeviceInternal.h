@@ -40,6 +40,16 @@ void LabanDeviceBusMessage(LabanDevice *device, LabanLineType type);
 /** Serves the serial input (commands, the calibration upload) and the EEPROM writer. */
 void LabanDeviceServeInput(LabanDevice *device);
 
+/** Takes what the serial port has received into the command reader (a `$LBCAL` line
+ *  into its parser) without carrying out a command: between samples, so that the
+ *  64-byte receive buffer never overflows while a poll is busy. A complete command line
+ *  stops it (lineReady) until LabanDeviceServeInput carries it out. */
+void LabanDeviceCollectInput(LabanDevice *device);
+
+/** The EEPROM writer alone: at most one byte, when the EEPROM is ready (between samples
+ *  too: a byte takes 3.4 ms, longer than a busy poll leaves between polls). */
+void LabanDeviceServeSave(LabanDevice *device);
+
 #ifdef __cplusplus
 }
 #endif

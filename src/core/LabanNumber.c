@@ -82,6 +82,16 @@ static uint8_t Scale(uint8_t *const m, int16_t *const exponent, int16_t k) {
  * a nonzero part below M already cut off. M becomes the multiple. */
 static void Round(uint8_t *const m, int16_t e, const int16_t lsb, uint8_t sticky) {
     uint8_t guard = 0;
+    /* Whole bytes first while more than 8 bits are to go (a bit at a time costs a pass
+     * over the 8 bytes per bit: %.2f of an angle cut 50 bits): all of the byte leaving
+     * is below the last bit to leave, so it only joins the sticky part. */
+    for (; lsb - e > 8; e = (int16_t)(e + 8)) {
+        sticky |= m[0];
+        for (uint8_t i = 0; i + 1u < LABAN_NUMBER_BYTES; i++) {
+            m[i] = m[i + 1u];
+        }
+        m[LABAN_NUMBER_BYTES - 1] = 0;
+    }
     for (; e < lsb; e++) {
         sticky |= guard;
         guard = ShiftRight(m);

@@ -147,7 +147,8 @@ def test_the_boards_orientation_follows_the_truth(scenario: str) -> None:
     bursts = np.frombuffer(sim.imu.bursts.tobytes(), dtype=">i2").reshape(-1, 7).astype(np.int64)
     with board(simulation=sim) as b:
         b.wait_line(b"$LBCAP")
-        b.command(f"$LBDECL,{declination:.2f}", b"$LBOK,", timeout=1.0)
+        # stored before it is answered: up to 159 EEPROM bytes, one per sample at most (0.8 s)
+        b.command(f"$LBDECL,{declination:.2f}", b"$LBOK,", timeout=2.0)
         # One RAW line ties the sample index to the twin's bursts; raw mode also starts
         # the estimator again, from which the errors are counted.
         b.command("$LBMODE,raw", b"$LBOK")
