@@ -62,8 +62,14 @@ float LabanAngleIntoTurn(const float degrees, const float low) {
  * are within 1.6 and 1.3 once the angle's conversion is rounded.
  */
 void LabanAngleSinCos(const float degrees, float *const sine, float *const cosine) {
-    const float magnitude = fabsf(degrees); /* a float: avr-libc's fabsf is fabs, a double */
-    const float angle = magnitude <= 180.0f ? degrees : LabanAngleIntoTurn(degrees, -180.0f);
+    float angle = degrees;
+    /* Out of ±180° (never in the estimators' own use): whole turns away, 360·roundf(a/360)
+     * (exact below 2^24°, where 360·k is; again while a rounding leaves it out, which
+     * also brings huge angles in). An infinity becomes NaN (inf - inf), as sinf gives. */
+    for (float out = fabsf(angle); out > 180.0f; out = fabsf(angle)) { /* a float: avr-libc's fabsf is fabs, a double */
+        const float turns = roundf(angle * (1.0f / 360.0f)); /* a float: avr-libc's roundf is round, a double */
+        angle -= 360.0f * turns;
+    }
     const float a = fabsf(angle); /* sin is odd, cos even: the angle's sign goes to sin at the end */
     float r = a; /* within ±45° of a = 90°·quadrant */
     int quadrant = 0;

@@ -28,7 +28,11 @@ float LabanAngleAtan2(float y, float x);
  */
 float LabanAngleIntoTurn(float degrees, float low);
 
-/** sin and cos of an angle in degrees (any finite angle), within 1.7 and 2.3 ulp. */
+/**
+ * sin and cos of an angle in degrees, within 1.7 and 2.3 ulp for any angle below 2^24°
+ * (beyond, where a float is a multiple of 2°, within the rounding of the whole turns
+ * taken away); an infinity or NaN gives NaN.
+ */
 void LabanAngleSinCos(float degrees, float *sine, float *cosine);
 
 #ifdef __cplusplus

@@ -4,6 +4,7 @@
  * and bad samples that must not corrupt the state. */
 #include <string.h>
 
+#include "LabanAngle.h"
 #include "LabanFilter.h"
 #include "LabanQuaternion.h"
 #include "LabanTest.h"
@@ -393,6 +394,35 @@ static void TestDeclination(void) {
     CHECK_NEAR(g.pitch, m.pitch, 1e-3);
 }
 
+/* LabanAngleSinCos out of ±180° (a declination of any size reaches it): whole turns away,
+ * the same answer as within the turn, an infinity NaN. */
+static void TestSinCosOutOfRange(void) {
+    const double kPi = 3.14159265358979323846;
+    const float angles[] = {180.0f, -180.0f, 180.5f, -181.0f, 359.75f, 540.0f, 750.25f, -1000.5f, 123456.25f,
+                            -7654321.0f, 16777000.0f};
+    double worst = 0;
+    for (size_t i = 0; i < sizeof angles / sizeof angles[0]; i++) {
+        const double exact = fmod((double)angles[i], 360.0) * kPi / 180.0;
+        float s, c;
+        LabanAngleSinCos(angles[i], &s, &c);
+        worst = fmax(worst, fmax(fabs(s - sin(exact)), fabs(c - cos(exact))));
+    }
+    printf("sin/cos out of the turn: worst %.2e\n", worst);
+    CHECK(worst < 1e-6);
+    /* Huge angles (2^24° and beyond: the float's spacing there is 2° or more) still give a unit (cos, sin). */
+    const float huge[] = {3.0e9f, -1.0e20f, 3.4e38f};
+    for (size_t i = 0; i < sizeof huge / sizeof huge[0]; i++) {
+        float s, c;
+        LabanAngleSinCos(huge[i], &s, &c);
+        CHECK_NEAR(s * s + c * c, 1.0, 1e-6);
+    }
+    float s, c;
+    LabanAngleSinCos((float)INFINITY, &s, &c);
+    CHECK(isnan(s) && isnan(c));
+    LabanAngleSinCos(NAN, &s, &c);
+    CHECK(isnan(s) && isnan(c));
+}
+
 int main(void) {
     TestFrames();
     TestSplitBatch();
@@ -403,5 +433,6 @@ int main(void) {
     TestMagnetometerNeverTilts();
     TestBadSamples();
     TestDeclination();
+    TestSinCosOutOfRange();
     return LabanTestFinish("test_filter");
 }
