@@ -37,10 +37,6 @@ static float Clamp(const float x, const float limit) { return x > limit ? limit 
 
 static float Minimum(const float a, const float b) { return a < b ? a : b; }
 
-LABAN_NOINLINE static float Square(const float x) { return x * x; }
-
-LABAN_NOINLINE static float RadiansSquared(const float degrees) { return Square(LabanRadiansFromDegrees(degrees)); }
-
 LABAN_NOINLINE static void ScaleQuaternion(float *const q, const float scale) {
     for (size_t i = 0; i < 4; i++) {
         q[i] *= scale;
@@ -50,21 +46,27 @@ LABAN_NOINLINE static void ScaleQuaternion(float *const q, const float scale) {
 /* One Newton step for 1/|q|, q·(3 - |q|²)/2: unit length for a q within about 1e-3 of it. */
 static void UnitStep(float *const q) { ScaleQuaternion(q, 1.5f - 0.5f * LabanVectorSquares(q, 4)); }
 
+/* LabanFilterCoefficients in their order, from LabanFilterSettings' floats (LabanLevelDerive):
+ * 2/τ, rates 1/τ, radians, squares. */
+static const uint8_t kDerived[] = {
+    LABAN_LEVEL_ENTRY(0, LABAN_LEVEL_HALF | LABAN_LEVEL_RATE),      /* accelStageRate: 1/(τ/2), the same bits as 2/τ */
+    LABAN_LEVEL_ENTRY(1, LABAN_LEVEL_RATE),                         /* magRate */
+    LABAN_LEVEL_ENTRY(2, LABAN_LEVEL_RATE),                         /* restMagRate */
+    LABAN_LEVEL_ENTRY(3, LABAN_LEVEL_RADIANS),                      /* headingLimit */
+    LABAN_LEVEL_ENTRY(4, LABAN_LEVEL_PERCENT | LABAN_LEVEL_SQUARE), /* tolerance2 */
+    LABAN_LEVEL_ENTRY(8, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* biasVariance0 */
+    LABAN_LEVEL_ENTRY(9, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* biasWalk2 */
+    LABAN_LEVEL_ENTRY(10, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* biasNoise2 */
+    LABAN_LEVEL_ENTRY(11, LABAN_LEVEL_RADIANS),                     /* biasLimit */
+    LABAN_LEVEL_ENTRY(12, LABAN_LEVEL_SQUARE | LABAN_LEVEL_RATE),    /* inversePush2 */
+    LABAN_LEVEL_ENTRY(13, LABAN_LEVEL_RATE),                        /* restBiasRate */
+};
+
 void LabanFilterSetSettings(LabanFilter *const filter, const LabanFilterSettings *const settings) {
     const LabanFilterSettings *const s = settings != NULL ? settings : &LabanFilterDefaultSettings;
     LabanFilterCoefficients *const c = &filter->coefficients;
     filter->settings = *s;
-    c->accelStageRate = 2.0f * LabanLevelRate(s->accelTimeConstant);
-    c->magRate = LabanLevelRate(s->magTimeConstant);
-    c->restMagRate = LabanLevelRate(s->restMagTimeConstant);
-    c->headingLimit = LabanRadiansFromDegrees(s->headingErrorLimit);
-    c->tolerance2 = Square(0.01f * s->magTolerance);
-    c->biasVariance0 = RadiansSquared(s->biasUncertainty);
-    c->biasWalk2 = RadiansSquared(s->biasInstability);
-    c->biasNoise2 = RadiansSquared(s->biasMeasurementNoise);
-    c->biasLimit = LabanRadiansFromDegrees(s->biasInnovationLimit);
-    c->inversePush2 = LabanLevelRate(Square(s->biasPushScale));
-    c->restBiasRate = LabanLevelRate(s->restBiasTimeConstant);
+    LabanLevelDerive(&c->accelStageRate, &s->accelTimeConstant, kDerived, sizeof kDerived);
     LabanLevelTurnTo(c->declinationTurn, -LabanRadiansFromDegrees(s->declination));
     LabanStillnessSetSettings(&filter->rest, &s->rest);
 }

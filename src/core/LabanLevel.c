@@ -90,6 +90,19 @@ float LabanLevelHeadingError(const float x, const float y, const float limit) {
     return error > limit ? limit : (error < -limit ? -limit : error);
 }
 
+void LabanLevelDerive(float *const out, const float *const settings, const uint8_t *const table, const size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        const unsigned kind = table[i] & 15u;
+        /* by 1 (exact), 1/2, LabanRadiansFromDegrees' factor or 1/100 */
+        static const float scale[4] = {1.0f, 0.5f, LABAN_RADIANS_PER_DEGREE, 0.01f};
+        float x = settings[table[i] >> 4] * scale[kind & LABAN_LEVEL_PERCENT];
+        if (kind & LABAN_LEVEL_SQUARE) {
+            x *= x;
+        }
+        out[i] = kind & LABAN_LEVEL_RATE ? LabanLevelRate(x) : x;
+    }
+}
+
 float LabanLevelRate(const float timeConstant) { return timeConstant > 0.0f ? 1.0f / timeConstant : (float)INFINITY; }
 
 float LabanLevelSteadyGain(const float dt, const float rate) { return dt * rate < 1.0f ? dt * rate : 1.0f; }

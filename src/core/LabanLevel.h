@@ -11,6 +11,7 @@
 #define LABAN_LEVEL_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "LabanMath.h"
 
@@ -65,6 +66,23 @@ float LabanLevelAtan2(float y, float x);
  * atan2 is needed.
  */
 float LabanLevelHeadingError(float x, float y, float limit);
+
+/** What LabanLevelDerive does to a setting, in this order (bits of a table entry's low nibble). */
+#define LABAN_LEVEL_HALF 1u    /**< x / 2 */
+#define LABAN_LEVEL_RADIANS 2u /**< degrees -> radians */
+#define LABAN_LEVEL_PERCENT 3u /**< % -> fraction (the two bits together) */
+#define LABAN_LEVEL_SQUARE 4u  /**< x² */
+#define LABAN_LEVEL_RATE 8u    /**< LabanLevelRate(x) */
+/** A table entry: the setting's index among the settings' floats, and what to do to it. */
+#define LABAN_LEVEL_ENTRY(index, kind) ((uint8_t)(((index) << 4) | (kind)))
+
+/**
+ * Constants derived from settings by a table (LabanFilterSetSettings,
+ * LabanStillnessSetSettings): out[i] from the float settings[table[i] >> 4], scaled as
+ * table[i]'s low nibble says (LABAN_LEVEL_HALF, _RADIANS or _PERCENT, then _SQUARE, then
+ * _RATE), for i < n. settings is a struct of floats only, read as float[].
+ */
+void LabanLevelDerive(float *out, const float *settings, const uint8_t *table, size_t n);
 
 /** The rate of a first-order low-pass filter, 1/τ (1/s) for a time constant τ > 0 (s), else INFINITY. */
 float LabanLevelRate(float timeConstant);

@@ -15,18 +15,19 @@
 
 const LabanStillnessSettings LabanStillnessDefaultSettings = LABAN_STILLNESS_DEFAULTS;
 
-static float Square(const float x) { return x * x; }
-
-LABAN_NOINLINE static float RadiansSquared(const float degrees) { return Square(LabanRadiansFromDegrees(degrees)); }
+/* LabanStillnessCoefficients in their order, from LabanStillnessSettings' floats in theirs
+ * (LabanLevelDerive). */
+static const uint8_t kDerived[] = {
+    LABAN_LEVEL_ENTRY(0, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* threshold2[gyroscope] */
+    LABAN_LEVEL_ENTRY(1, LABAN_LEVEL_SQUARE),                       /* threshold2[accelerometer] */
+    LABAN_LEVEL_ENTRY(2, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* tilt2 */
+    LABAN_LEVEL_ENTRY(3, LABAN_LEVEL_RATE),                         /* meanRate */
+    LABAN_LEVEL_ENTRY(4, 0u),                                       /* minimumDuration */
+    LABAN_LEVEL_ENTRY(5, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* rateChange2 */
+};
 
 void LabanStillnessSetSettings(LabanStillness *const detector, const LabanStillnessSettings *const settings) {
-    LabanStillnessCoefficients *const c = &detector->coefficients;
-    c->threshold2[LABAN_STILLNESS_GYROSCOPE] = RadiansSquared(settings->gyroThreshold);
-    c->threshold2[LABAN_STILLNESS_ACCELEROMETER] = Square(settings->accelThreshold);
-    c->tilt2 = RadiansSquared(settings->maximumTilt);
-    c->meanRate = LabanLevelRate(settings->timeConstant);
-    c->minimumDuration = settings->minimumDuration;
-    c->rateChange2 = RadiansSquared(settings->maximumRateChange);
+    LabanLevelDerive(detector->coefficients.threshold2, &settings->gyroThreshold, kDerived, sizeof kDerived);
 }
 
 void LabanStillnessInitialise(LabanStillness *const detector, const LabanStillnessSettings *const settings) {
