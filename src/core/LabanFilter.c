@@ -264,26 +264,21 @@ static void CorrectHeading(LabanFilter *const filter, const float *const fieldIn
     }
 }
 
-/* One word on the bias from a correction's drift (rad in I over the block): a scalar
- * Kalman update against noise `noise2` ((rad/s)²), the word limited, the variance
- * reduced by the share of the three axes it tells about. */
-LABAN_NOINLINE static void LearnBias(LabanFilter *const filter, const float *const drift, const float noise2,
-                                     const float share, const float inverseDt) {
+/* The Kalman gain of one word on the bias, a correction's drift (rad in I over the
+ * block) against noise `noise2` ((rad/s)²), and the variance reduced by the share of the
+ * three axes it tells about; no word (0) when the drift is zero. */
+LABAN_NOINLINE static float BiasGain(LabanFilter *const filter, const float *const drift, const float noise2,
+                                     const float share) {
     bool zero = true;
     for (size_t i = 0; i < 3; i++) {
         zero = zero && drift[i] == 0.0f;
     }
     if (zero) {
-        return;
+        return 0.0f;
     }
-    const float limit = filter->coefficients.biasLimit;
     const float gain = filter->biasVariance / (filter->biasVariance + noise2);
-    float body[3];
-    LabanVectorRotate(body, filter->strapdown, drift, true);
-    for (size_t i = 0; i < 3; i++) {
-        filter->bias[i] += gain * Clamp(-body[i] * inverseDt, limit);
-    }
     filter->biasVariance *= 1.0f - share * gain;
+    return gain;
 }
 
 /* The first half of a block's corrections, when it closes: inclination and rest. The
@@ -359,9 +354,20 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
         const float inverseDt = 1.0f / dt;
         const float noise2 = c->biasNoise2 * inverseDt;
         const float accelDrift[3] = {half->accelDrift[0], half->accelDrift[1], 0.0f};
-        /* The accelerometer tells about the two axes across gravity, the field about the third. */
-        LearnBias(filter, accelDrift, noise2 * (1.0f + half->push2 * c->inversePush2), 2.0f / 3.0f, inverseDt);
-        LearnBias(filter, magDrift, noise2, 1.0f / 3.0f, inverseDt);
+        /* The accelerometer tells about the two axes across gravity, the field about the
+         * third: their gains one after the other, their drifts so weighted turned into the
+         * body at once, each axis's word limited to the gains' share of the limit. */
+        const float accelGain = BiasGain(filter, accelDrift, noise2 * (1.0f + half->push2 * c->inversePush2), 2.0f / 3.0f);
+        const float magGain = BiasGain(filter, magDrift, noise2, 1.0f / 3.0f);
+        float drift[3];
+        float body[3];
+        LabanVectorScale(drift, accelGain, accelDrift, 3);
+        LabanVectorAxpy(drift, magGain, magDrift, 3);
+        LabanVectorRotate(body, filter->strapdown, drift, true);
+        const float limit = (accelGain + magGain) * c->biasLimit;
+        for (size_t i = 0; i < 3; i++) {
+            filter->bias[i] += Clamp(-body[i] * inverseDt, limit);
+        }
     }
     /* One Newton step for 1/|q| keeps the strapdown a unit quaternion (each step grows
      * it by θ²/8); a full normalisation if it ever strays. */
