@@ -86,21 +86,18 @@ void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings 
  * before the block's end, is turned back by φ_k = ω·lag_k (ω the block's rate) to
  * belong with the strapdown orientation at the end. To first order that is
  * m_k - ω × (lag_k m_k); the field is near constant over a block, so Σ lag_k m_k ≈
- * lag Σ m_k with `lag` the mean lag; the second order, ω × (ω × lag m)·lag/2, leaves a
- * direction error of φ³/6 (1e-4 rad at 200°/s over 40 ms). */
+ * lag Σ m_k with `lag` the mean lag; the second order is left out: a direction error
+ * of φ²/2 (2e-3 rad at 200°/s over half of 40 ms, 1e-4 rad at 50°/s). */
 static void FieldIntoInertial(LabanFilter *const filter, float *const out, const float *const rate) {
     const float inverse = 1.0f / filter->block.fieldCount;
     const float lag = filter->block.samples.duration - filter->block.fieldTimes * inverse;
     float *const mean = filter->block.sums.closed.field;
     float moment[3];
     float first[3];
-    float second[3];
     LabanVectorScale(moment, lag, filter->block.fieldSum, 3);
     LabanVectorScale(moment, inverse, moment, 3);
     LabanVectorCross(first, rate, moment);
-    LabanVectorCross(second, rate, first);
     LabanVectorAxpy(mean, -1.0f, first, 3);
-    LabanVectorAxpy(mean, 0.5f * lag, second, 3);
     LabanVectorRotate(out, filter->strapdown, mean, false);
 }
 
