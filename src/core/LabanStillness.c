@@ -72,29 +72,23 @@ static float DeviationThenFollow(float *const mean, const float *const sum, cons
 }
 
 bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStillnessBlock *const block) {
-    bool finite = isfinite(block->duration);
-    for (size_t sensor = 0; sensor < 2; sensor++) {
-        finite = finite && LabanVectorIsFinite(block->sum[sensor], 3) && isfinite(block->squares[sensor]);
-    }
-    if (!finite || !(block->count > 0.0f) || block->duration < 0.0f) {
+    /* The block is floats only: its sums, squares and duration in a row. */
+    if (!LabanVectorIsFinite(&block->sum[0][0], 9) || !(block->count > 0.0f) || block->duration < 0.0f) {
         detector->quietTime = 0.0f;
         return false;
     }
     const LabanStillnessCoefficients *const c = &detector->coefficients;
     const float inverseCount = 1.0f / block->count;
     const float dt = block->duration;
-    float alpha = 1.0f; /* the first block: the means start as its own */
-    if (detector->initialised) {
-        detector->sinceField += dt;
-        /* dt/τ, but 1/n over the first blocks: the means start as plain averages, so that
-         * the first block's noise does not linger in them. */
-        const float steady = LabanLevelSteadyGain(dt, c->meanRate);
-        const float average = 1.0f / (detector->blocks + 1.0f);
-        alpha = average > steady ? average : steady;
-        if (average > steady) {
-            detector->blocks += 1.0f;
-        }
+    /* dt/τ, but 1/n over the first blocks (1 for the first: the means start as its own):
+     * the means start as plain averages, so that the first block's noise does not linger
+     * in them. */
+    bool averaging;
+    const float alpha = LabanLevelGain(dt, c->meanRate, detector->blocks, &averaging);
+    if (averaging) {
+        detector->blocks += 1.0f;
     }
+    detector->sinceField += dt; /* before the first block it counts nothing: no field has been seen */
     bool quiet = true;
     for (size_t sensor = 0; sensor < 2; sensor++) {
         const float deviation = DeviationThenFollow(detector->mean[sensor], block->sum[sensor],
