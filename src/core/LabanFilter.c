@@ -413,18 +413,14 @@ LABAN_NOINLINE static void Accumulate(LabanFilter *const filter, const float *co
 
 void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyroscope,
                        const LabanVector3 *const accelerometer, const LabanVector3 *const magnetometer, const float dt) {
-    const float gyro[3] = {gyroscope->x, gyroscope->y, gyroscope->z};
-    const float accel[3] = {accelerometer->x, accelerometer->y, accelerometer->z};
+    /* A LabanVector3 is three floats in a row: read in place, not copied. */
+    const float *const gyro = &gyroscope->x;
+    const float *const accel = &accelerometer->x;
     if (!LabanVectorIsFinite(gyro, 3) || !LabanVectorIsFinite(accel, 3) || !isfinite(dt) || dt < 0.0f) {
         return;
     }
-    float field[3] = {0.0f, 0.0f, 0.0f};
-    if (magnetometer != NULL) {
-        field[0] = magnetometer->x;
-        field[1] = magnetometer->y;
-        field[2] = magnetometer->z;
-    }
-    const bool hasField = LabanVectorIsFinite(field, 3) && LabanVectorSquares(field, 3) > 0.0f;
+    const float *const field = magnetometer != NULL ? &magnetometer->x : NULL;
+    const bool hasField = field != NULL && LabanVectorIsFinite(field, 3) && LabanVectorSquares(field, 3) > 0.0f;
     if (filter->half.pending) {
         FinishBlock(filter);
     }
