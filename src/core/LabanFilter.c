@@ -89,15 +89,11 @@ void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings 
  * lag Σ m_k with `lag` the mean lag; the second order is left out: a direction error
  * of φ²/2 (2e-3 rad at 200°/s over half of 40 ms, 1e-4 rad at 50°/s). */
 static void FieldIntoInertial(LabanFilter *const filter, float *const out, const float *const rate) {
-    const float inverse = 1.0f / filter->block.fieldCount;
-    const float lag = filter->block.samples.duration - filter->block.fieldTimes * inverse;
-    float *const mean = filter->block.sums.closed.field;
-    float moment[3];
+    const float lag = filter->block.samples.duration - filter->block.fieldTimes / filter->block.fieldCount;
+    float *const mean = filter->block.sums.closed.field; /* Σ m_k / n */
     float first[3];
-    LabanVectorScale(moment, lag, filter->block.fieldSum, 3);
-    LabanVectorScale(moment, inverse, moment, 3);
-    LabanVectorCross(first, rate, moment);
-    LabanVectorAxpy(mean, -1.0f, first, 3);
+    LabanVectorCross(first, rate, mean);
+    LabanVectorAxpy(mean, -lag, first, 3); /* m - ω × (lag m) */
     LabanVectorRotate(out, filter->strapdown, mean, false);
 }
 
