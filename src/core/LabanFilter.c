@@ -247,13 +247,9 @@ static void CorrectHeading(LabanFilter *const filter, const float *const fieldIn
     filter->magCount += fields;
     filter->headingTime += dt;
     if (warm && !startUp && filter->fieldProven) {
-        /* A turn about Up, seen in I: Up turned back by the inclination (w, x, y, 0) is
-         * (-2wy, 2wx, 1 - 2(x² + y²)). */
-        const float *const q = filter->inclination;
-        const float w2 = 2.0f * q[0]; /* (-2w)·y·change is -(2w·y·change): the same rounding */
-        drift[0] = -(w2 * q[2] * change);
-        drift[1] = w2 * q[1] * change;
-        drift[2] = (1.0f - 2.0f * LabanVectorSquares(&q[1], 2)) * change;
+        /* A turn about Up, seen in I: Up turned back by the inclination. */
+        const float up[3] = {0.0f, 0.0f, change};
+        LabanVectorRotate(drift, filter->inclination, up, true);
     }
 }
 
