@@ -80,12 +80,6 @@ void LabanLevelCompose(float *const out, const float *const a, const float *cons
 float LabanLevelAtan2(const float y, const float x) { return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE; }
 
 float LabanLevelHeadingError(const float x, const float y, const float limit) {
-    /* tan(limit) (to 3e-4 below 14°): beyond it the error is the limit, no atan2 needed. */
-    const float tangent = limit * (1.0f + limit * limit * (1.0f / 3.0f));
-    const float magnitude = fabsf(y); /* a float: avr-libc's fabsf is fabs, a double */
-    if (isfinite(limit) && (!(x > 0.0f) || magnitude >= tangent * x)) {
-        return y < 0.0f ? -limit : limit;
-    }
     const float error = LabanLevelAtan2(y, x);
     return error > limit ? limit : (error < -limit ? -limit : error);
 }

@@ -62,8 +62,7 @@ float LabanLevelAtan2(float y, float x);
 
 /**
  * The field's heading error, rad: atan2(y, x) of its horizontal part (x north, y
- * west), clamped to ±limit (rad, below 14°; INFINITY for none); beyond the limit no
- * atan2 is needed.
+ * west), clamped to ±limit (rad; INFINITY for none).
  */
 float LabanLevelHeadingError(float x, float y, float limit);
 
