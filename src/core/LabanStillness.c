@@ -146,16 +146,17 @@ void LabanStillnessUpdateField(LabanStillness *const detector, const float *cons
     }
     const float dt = detector->sinceField;
     detector->sinceField = 0.0f;
+    /* Averaged longer than the other sensors: the field's horizontal part is small
+     * (20 µT against 0.2-0.7 µT of noise), and turns shorter than this are seen anyway.
+     * The first field is the mean (a gain of 1 from the zeros it starts at). */
+    const float minimum = detector->coefficients.minimumDuration;
+    const float tau = 0.5f * minimum;
+    LabanVectorBlend(detector->fieldMean, magnetometer,
+                     detector->fieldInitialised && tau > dt ? dt / tau : 1.0f, 3);
     if (!detector->fieldInitialised) {
-        memcpy(detector->fieldMean, magnetometer, sizeof detector->fieldMean);
         detector->fieldInitialised = true;
         return;
     }
-    /* Averaged longer than the other sensors: the field's horizontal part is small
-     * (20 µT against 0.2-0.7 µT of noise), and turns shorter than this are seen anyway. */
-    const float minimum = detector->coefficients.minimumDuration;
-    const float tau = 0.5f * minimum;
-    LabanVectorBlend(detector->fieldMean, magnetometer, tau > dt ? dt / tau : 1.0f, 3);
     detector->fieldAge = detector->fieldAge < minimum ? detector->fieldAge + dt : detector->fieldAge;
     if (detector->quietTime < tau || detector->fieldAge < minimum) {
         return; /* the mean has not yet settled (into the quiet period, or at all) */
