@@ -271,7 +271,7 @@ LABAN_NOINLINE static float BiasGain(LabanFilter *const filter, const float *con
 }
 
 /* The first half of a block's corrections, when it closes: inclination and rest. The
- * block's sums of turns are spent here; their place keeps the block's mean gyroscope
+ * block's sums of turns are spent here; their place keeps the block's mean rate (less the bias)
  * and field for the second half. */
 LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
@@ -279,7 +279,6 @@ LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
     const LabanStillnessBlock *const block = &filter->block.samples;
     const float dt = block->duration;
     const float inverse = 1.0f / block->count;
-    float rate[3];
     float accel[3];
     {
         /* Σ φ_k × a_k = Φ × Σ a_k - Σ Φ_k × a_k: the exact first-order turn of each sample. */
@@ -291,9 +290,9 @@ LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
         LabanVectorAxpy(mean, -inverse, first, 3);
         LabanVectorRotate(accel, filter->strapdown, mean, false);
     }
-    float *const gyro = filter->block.sums.closed.gyro;
-    LabanVectorScale(gyro, inverse, block->sum[LABAN_STILLNESS_GYROSCOPE], 3);
-    LabanVectorSubtract(rate, gyro, filter->bias, 3);
+    float *const rate = filter->block.sums.closed.rate;
+    LabanVectorScale(rate, inverse, block->sum[LABAN_STILLNESS_GYROSCOPE], 3);
+    LabanVectorSubtract(rate, rate, filter->bias, 3);
     const float rateSquare = LabanVectorSquares(rate, 3);
     LabanVectorBlend(&filter->rateSquare, &rateSquare, LabanLevelSteadyGain(dt, 1.0f / RATE_TIME_CONSTANT), 1);
     float push[3];
@@ -317,10 +316,8 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
     const LabanFilterCoefficients *const c = &filter->coefficients;
     LabanFilterHalf *const half = &filter->half;
     const float dt = filter->block.samples.duration;
-    const float *const gyro = filter->block.sums.closed.gyro;
-    float rate[3];
+    const float *const rate = filter->block.sums.closed.rate; /* the bias has not changed since */
     float magDrift[3] = {0.0f, 0.0f, 0.0f};
-    LabanVectorSubtract(rate, gyro, filter->bias, 3);
     if (filter->block.fieldCount > 0.0f) {
         float field[3];
         FieldIntoInertial(filter, field, rate);
@@ -331,7 +328,7 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_BIAS);
     if (half->still) {
         const float k = LabanLevelSteadyGain(dt, c->restBiasRate);
-        LabanVectorBlend(filter->bias, gyro, k, 3);
+        LabanVectorAxpy(filter->bias, k, rate, 3); /* k·(gyro - bias): the same bits as a blend */
         /* The estimate's variance as the low-pass filter carries it: the old error fades
          * as (1 - k)², the block mean's noise adds k²·σ²/n; never below the rest's floor. */
         const float floor = REST_BIAS_UNCERTAINTY * REST_BIAS_UNCERTAINTY;

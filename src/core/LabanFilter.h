@@ -183,7 +183,7 @@ typedef struct {
             float accelMoment[3]; /**< Σ Φ_k × a_k over the block, rad·m/s² */
         } open;                   /**< while the block is summed */
         struct {
-            float gyro[3];  /**< the block's mean gyroscope, rad/s */
+            float rate[3];  /**< the block's mean gyroscope less the bias, rad/s */
             float field[3]; /**< its mean field, µT (when it has one) */
         } closed;           /**< between the block's two halves (no sample is summed then) */
     } sums;
