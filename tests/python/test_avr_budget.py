@@ -19,7 +19,7 @@ import avr_bench  # noqa: E402  (sim/ is not a package)
 
 BUDGET = avr_bench.BUDGET
 #: Bytes the estimator's code may take until it meets BUDGET["flash_estimator"]: what it
-#: measures now (12,975 B: 17,408 B when it landed, 14,264 B with its slow path and its
+#: measures now (12,939 B: 17,408 B when it landed, 14,264 B with its slow path and its
 #: strapdown step in loops over shared vector code, then the second pass of docs/avr.md),
 #: rounded up.
 FLASH_CEILING = 13_000
