@@ -37,10 +37,6 @@ static float Clamp(const float x, const float limit) { return x > limit ? limit 
 
 static float Minimum(const float a, const float b) { return a < b ? a : b; }
 
-LABAN_NOINLINE static float Square(const float x) { return x * x; }
-
-LABAN_NOINLINE static float RadiansSquared(const float degrees) { return Square(LabanRadiansFromDegrees(degrees)); }
-
 LABAN_NOINLINE static void ScaleQuaternion(float *const q, const float scale) {
     for (size_t i = 0; i < 4; i++) {
         q[i] *= scale;
@@ -50,21 +46,27 @@ LABAN_NOINLINE static void ScaleQuaternion(float *const q, const float scale) {
 /* One Newton step for 1/|q|, q·(3 - |q|²)/2: unit length for a q within about 1e-3 of it. */
 static void UnitStep(float *const q) { ScaleQuaternion(q, 1.5f - 0.5f * LabanVectorSquares(q, 4)); }
 
+/* LabanFilterCoefficients in their order, from LabanFilterSettings' floats (LabanLevelDerive):
+ * 2/τ, rates 1/τ, radians, squares. */
+static const uint8_t kDerived[] = {
+    LABAN_LEVEL_ENTRY(0, LABAN_LEVEL_HALF | LABAN_LEVEL_RATE),      /* accelStageRate: 1/(τ/2), the same bits as 2/τ */
+    LABAN_LEVEL_ENTRY(1, LABAN_LEVEL_RATE),                         /* magRate */
+    LABAN_LEVEL_ENTRY(2, LABAN_LEVEL_RATE),                         /* restMagRate */
+    LABAN_LEVEL_ENTRY(3, LABAN_LEVEL_RADIANS),                      /* headingLimit */
+    LABAN_LEVEL_ENTRY(4, LABAN_LEVEL_PERCENT | LABAN_LEVEL_SQUARE), /* tolerance2 */
+    LABAN_LEVEL_ENTRY(8, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* biasVariance0 */
+    LABAN_LEVEL_ENTRY(9, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* biasWalk2 */
+    LABAN_LEVEL_ENTRY(10, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* biasNoise2 */
+    LABAN_LEVEL_ENTRY(11, LABAN_LEVEL_RADIANS),                     /* biasLimit */
+    LABAN_LEVEL_ENTRY(12, LABAN_LEVEL_SQUARE | LABAN_LEVEL_RATE),    /* inversePush2 */
+    LABAN_LEVEL_ENTRY(13, LABAN_LEVEL_RATE),                        /* restBiasRate */
+};
+
 void LabanFilterSetSettings(LabanFilter *const filter, const LabanFilterSettings *const settings) {
     const LabanFilterSettings *const s = settings;
     LabanFilterCoefficients *const c = &filter->coefficients;
     filter->settings = *s;
-    c->accelStageRate = 2.0f * LabanLevelRate(s->accelTimeConstant);
-    c->magRate = LabanLevelRate(s->magTimeConstant);
-    c->restMagRate = LabanLevelRate(s->restMagTimeConstant);
-    c->headingLimit = LabanRadiansFromDegrees(s->headingErrorLimit);
-    c->tolerance2 = Square(0.01f * s->magTolerance);
-    c->biasVariance0 = RadiansSquared(s->biasUncertainty);
-    c->biasWalk2 = RadiansSquared(s->biasInstability);
-    c->biasNoise2 = RadiansSquared(s->biasMeasurementNoise);
-    c->biasLimit = LabanRadiansFromDegrees(s->biasInnovationLimit);
-    c->inversePush2 = LabanLevelRate(Square(s->biasPushScale));
-    c->restBiasRate = LabanLevelRate(s->restBiasTimeConstant);
+    LabanLevelDerive(&c->accelStageRate, &s->accelTimeConstant, kDerived, sizeof kDerived);
     LabanLevelTurnTo(c->declinationTurn, -LabanRadiansFromDegrees(s->declination));
     LabanStillnessSetSettings(&filter->rest, &s->rest);
 }
@@ -84,21 +86,14 @@ void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings 
  * before the block's end, is turned back by φ_k = ω·lag_k (ω the block's rate) to
  * belong with the strapdown orientation at the end. To first order that is
  * m_k - ω × (lag_k m_k); the field is near constant over a block, so Σ lag_k m_k ≈
- * lag Σ m_k with `lag` the mean lag; the second order, ω × (ω × lag m)·lag/2, leaves a
- * direction error of φ³/6 (1e-4 rad at 200°/s over 40 ms). */
+ * lag Σ m_k with `lag` the mean lag; the second order is left out: a direction error
+ * of φ²/2 (2e-3 rad at 200°/s over half of 40 ms, 1e-4 rad at 50°/s). */
 static void FieldIntoInertial(LabanFilter *const filter, float *const out, const float *const rate) {
-    const float inverse = 1.0f / filter->block.fieldCount;
-    const float lag = filter->block.samples.duration - filter->block.fieldTimes * inverse;
-    float *const mean = filter->block.sums.closed.field;
-    float moment[3];
+    const float lag = filter->block.samples.duration - filter->block.fieldTimes / filter->block.fieldCount;
+    float *const mean = filter->block.sums.closed.field; /* Σ m_k / n */
     float first[3];
-    float second[3];
-    LabanVectorScale(moment, lag, filter->block.fieldSum, 3);
-    LabanVectorScale(moment, inverse, moment, 3);
-    LabanVectorCross(first, rate, moment);
-    LabanVectorCross(second, rate, first);
-    LabanVectorAxpy(mean, -1.0f, first, 3);
-    LabanVectorAxpy(mean, 0.5f * lag, second, 3);
+    LabanVectorCross(first, rate, mean);
+    LabanVectorAxpy(mean, -lag, first, 3); /* m - ω × (lag m) */
     LabanVectorRotate(out, filter->strapdown, mean, false);
 }
 
@@ -252,40 +247,31 @@ static void CorrectHeading(LabanFilter *const filter, const float *const fieldIn
     filter->magCount += fields;
     filter->headingTime += dt;
     if (warm && !startUp && filter->fieldProven) {
-        /* A turn about Up, seen in I: Up turned back by the inclination (w, x, y, 0) is
-         * (-2wy, 2wx, 1 - 2(x² + y²)). */
-        const float *const q = filter->inclination;
-        const float w2 = 2.0f * q[0]; /* (-2w)·y·change is -(2w·y·change): the same rounding */
-        drift[0] = -(w2 * q[2] * change);
-        drift[1] = w2 * q[1] * change;
-        drift[2] = (1.0f - 2.0f * LabanVectorSquares(&q[1], 2)) * change;
+        /* A turn about Up, seen in I: Up turned back by the inclination. */
+        const float up[3] = {0.0f, 0.0f, change};
+        LabanVectorRotate(drift, filter->inclination, up, true);
     }
 }
 
-/* One word on the bias from a correction's drift (rad in I over the block): a scalar
- * Kalman update against noise `noise2` ((rad/s)²), the word limited, the variance
- * reduced by the share of the three axes it tells about. */
-LABAN_NOINLINE static void LearnBias(LabanFilter *const filter, const float *const drift, const float noise2,
-                                     const float share, const float inverseDt) {
+/* The Kalman gain of one word on the bias, a correction's drift (rad in I over the
+ * block) against noise `noise2` ((rad/s)²), and the variance reduced by the share of the
+ * three axes it tells about; no word (0) when the drift is zero. */
+LABAN_NOINLINE static float BiasGain(LabanFilter *const filter, const float *const drift, const float noise2,
+                                     const float share) {
     bool zero = true;
     for (size_t i = 0; i < 3; i++) {
         zero = zero && drift[i] == 0.0f;
     }
     if (zero) {
-        return;
+        return 0.0f;
     }
-    const float limit = filter->coefficients.biasLimit;
     const float gain = filter->biasVariance / (filter->biasVariance + noise2);
-    float body[3];
-    LabanVectorRotate(body, filter->strapdown, drift, true);
-    for (size_t i = 0; i < 3; i++) {
-        filter->bias[i] += gain * Clamp(-body[i] * inverseDt, limit);
-    }
     filter->biasVariance *= 1.0f - share * gain;
+    return gain;
 }
 
 /* The first half of a block's corrections, when it closes: inclination and rest. The
- * block's sums of turns are spent here; their place keeps the block's mean gyroscope
+ * block's sums of turns are spent here; their place keeps the block's mean rate (less the bias)
  * and field for the second half. */
 LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
@@ -293,7 +279,6 @@ LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
     const LabanStillnessBlock *const block = &filter->block.samples;
     const float dt = block->duration;
     const float inverse = 1.0f / block->count;
-    float rate[3];
     float accel[3];
     {
         /* Σ φ_k × a_k = Φ × Σ a_k - Σ Φ_k × a_k: the exact first-order turn of each sample. */
@@ -305,9 +290,9 @@ LABAN_NOINLINE static void CloseBlock(LabanFilter *const filter) {
         LabanVectorAxpy(mean, -inverse, first, 3);
         LabanVectorRotate(accel, filter->strapdown, mean, false);
     }
-    float *const gyro = filter->block.sums.closed.gyro;
-    LabanVectorScale(gyro, inverse, block->sum[LABAN_STILLNESS_GYROSCOPE], 3);
-    LabanVectorSubtract(rate, gyro, filter->bias, 3);
+    float *const rate = filter->block.sums.closed.rate;
+    LabanVectorScale(rate, inverse, block->sum[LABAN_STILLNESS_GYROSCOPE], 3);
+    LabanVectorSubtract(rate, rate, filter->bias, 3);
     const float rateSquare = LabanVectorSquares(rate, 3);
     LabanVectorBlend(&filter->rateSquare, &rateSquare, LabanLevelSteadyGain(dt, 1.0f / RATE_TIME_CONSTANT), 1);
     float push[3];
@@ -331,10 +316,8 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
     const LabanFilterCoefficients *const c = &filter->coefficients;
     LabanFilterHalf *const half = &filter->half;
     const float dt = filter->block.samples.duration;
-    const float *const gyro = filter->block.sums.closed.gyro;
-    float rate[3];
+    const float *const rate = filter->block.sums.closed.rate; /* the bias has not changed since */
     float magDrift[3] = {0.0f, 0.0f, 0.0f};
-    LabanVectorSubtract(rate, gyro, filter->bias, 3);
     if (filter->block.fieldCount > 0.0f) {
         float field[3];
         FieldIntoInertial(filter, field, rate);
@@ -345,7 +328,7 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_BIAS);
     if (half->still) {
         const float k = LabanLevelSteadyGain(dt, c->restBiasRate);
-        LabanVectorBlend(filter->bias, gyro, k, 3);
+        LabanVectorAxpy(filter->bias, k, rate, 3); /* k·(gyro - bias): the same bits as a blend */
         /* The estimate's variance as the low-pass filter carries it: the old error fades
          * as (1 - k)², the block mean's noise adds k²·σ²/n; never below the rest's floor. */
         const float floor = REST_BIAS_UNCERTAINTY * REST_BIAS_UNCERTAINTY;
@@ -357,9 +340,20 @@ LABAN_NOINLINE static void FinishBlock(LabanFilter *const filter) {
         const float inverseDt = 1.0f / dt;
         const float noise2 = c->biasNoise2 * inverseDt;
         const float accelDrift[3] = {half->accelDrift[0], half->accelDrift[1], 0.0f};
-        /* The accelerometer tells about the two axes across gravity, the field about the third. */
-        LearnBias(filter, accelDrift, noise2 * (1.0f + half->push2 * c->inversePush2), 2.0f / 3.0f, inverseDt);
-        LearnBias(filter, magDrift, noise2, 1.0f / 3.0f, inverseDt);
+        /* The accelerometer tells about the two axes across gravity, the field about the
+         * third: their gains one after the other, their drifts so weighted turned into the
+         * body at once, each axis's word limited to the gains' share of the limit. */
+        const float accelGain = BiasGain(filter, accelDrift, noise2 * (1.0f + half->push2 * c->inversePush2), 2.0f / 3.0f);
+        const float magGain = BiasGain(filter, magDrift, noise2, 1.0f / 3.0f);
+        float drift[3];
+        float body[3];
+        LabanVectorScale(drift, accelGain, accelDrift, 3);
+        LabanVectorAxpy(drift, magGain, magDrift, 3);
+        LabanVectorRotate(body, filter->strapdown, drift, true);
+        const float limit = (accelGain + magGain) * c->biasLimit;
+        for (size_t i = 0; i < 3; i++) {
+            filter->bias[i] += Clamp(-body[i] * inverseDt, limit);
+        }
     }
     /* One Newton step for 1/|q| keeps the strapdown a unit quaternion (each step grows
      * it by θ²/8); a full normalisation if it ever strays. */
@@ -408,18 +402,14 @@ LABAN_NOINLINE static void Accumulate(LabanFilter *const filter, const float *co
 
 void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyroscope,
                        const LabanVector3 *const accelerometer, const LabanVector3 *const magnetometer, const float dt) {
-    const float gyro[3] = {gyroscope->x, gyroscope->y, gyroscope->z};
-    const float accel[3] = {accelerometer->x, accelerometer->y, accelerometer->z};
+    /* A LabanVector3 is three floats in a row: read in place, not copied. */
+    const float *const gyro = &gyroscope->x;
+    const float *const accel = &accelerometer->x;
     if (!LabanVectorIsFinite(gyro, 3) || !LabanVectorIsFinite(accel, 3) || !isfinite(dt) || dt < 0.0f) {
         return;
     }
-    float field[3] = {0.0f, 0.0f, 0.0f};
-    if (magnetometer != NULL) {
-        field[0] = magnetometer->x;
-        field[1] = magnetometer->y;
-        field[2] = magnetometer->z;
-    }
-    const bool hasField = LabanVectorIsFinite(field, 3) && LabanVectorSquares(field, 3) > 0.0f;
+    const float *const field = magnetometer != NULL ? &magnetometer->x : NULL;
+    const bool hasField = field != NULL && LabanVectorIsFinite(field, 3) && LabanVectorSquares(field, 3) > 0.0f;
     if (filter->half.pending) {
         FinishBlock(filter);
     }

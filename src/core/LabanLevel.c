@@ -80,14 +80,21 @@ void LabanLevelCompose(float *const out, const float *const a, const float *cons
 float LabanLevelAtan2(const float y, const float x) { return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE; }
 
 float LabanLevelHeadingError(const float x, const float y, const float limit) {
-    /* tan(limit) (to 3e-4 below 14°): beyond it the error is the limit, no atan2 needed. */
-    const float tangent = limit * (1.0f + limit * limit * (1.0f / 3.0f));
-    const float magnitude = fabsf(y); /* a float: avr-libc's fabsf is fabs, a double */
-    if (isfinite(limit) && (!(x > 0.0f) || magnitude >= tangent * x)) {
-        return y < 0.0f ? -limit : limit;
-    }
     const float error = LabanLevelAtan2(y, x);
     return error > limit ? limit : (error < -limit ? -limit : error);
+}
+
+void LabanLevelDerive(float *const out, const float *const settings, const uint8_t *const table, const size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        const unsigned kind = table[i] & 15u;
+        /* by 1 (exact), 1/2, LabanRadiansFromDegrees' factor or 1/100 */
+        static const float scale[4] = {1.0f, 0.5f, LABAN_RADIANS_PER_DEGREE, 0.01f};
+        float x = settings[table[i] >> 4] * scale[kind & LABAN_LEVEL_PERCENT];
+        if (kind & LABAN_LEVEL_SQUARE) {
+            x *= x;
+        }
+        out[i] = kind & LABAN_LEVEL_RATE ? LabanLevelRate(x) : x;
+    }
 }
 
 float LabanLevelRate(const float timeConstant) { return timeConstant > 0.0f ? 1.0f / timeConstant : (float)INFINITY; }

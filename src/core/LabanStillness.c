@@ -15,18 +15,19 @@
 
 const LabanStillnessSettings LabanStillnessDefaultSettings = LABAN_STILLNESS_DEFAULTS;
 
-static float Square(const float x) { return x * x; }
-
-LABAN_NOINLINE static float RadiansSquared(const float degrees) { return Square(LabanRadiansFromDegrees(degrees)); }
+/* LabanStillnessCoefficients in their order, from LabanStillnessSettings' floats in theirs
+ * (LabanLevelDerive). */
+static const uint8_t kDerived[] = {
+    LABAN_LEVEL_ENTRY(0, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* threshold2[gyroscope] */
+    LABAN_LEVEL_ENTRY(1, LABAN_LEVEL_SQUARE),                       /* threshold2[accelerometer] */
+    LABAN_LEVEL_ENTRY(2, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* tilt2 */
+    LABAN_LEVEL_ENTRY(3, LABAN_LEVEL_RATE),                         /* meanRate */
+    LABAN_LEVEL_ENTRY(4, 0u),                                       /* minimumDuration */
+    LABAN_LEVEL_ENTRY(5, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* rateChange2 */
+};
 
 void LabanStillnessSetSettings(LabanStillness *const detector, const LabanStillnessSettings *const settings) {
-    LabanStillnessCoefficients *const c = &detector->coefficients;
-    c->threshold2[LABAN_STILLNESS_GYROSCOPE] = RadiansSquared(settings->gyroThreshold);
-    c->threshold2[LABAN_STILLNESS_ACCELEROMETER] = Square(settings->accelThreshold);
-    c->tilt2 = RadiansSquared(settings->maximumTilt);
-    c->meanRate = LabanLevelRate(settings->timeConstant);
-    c->minimumDuration = settings->minimumDuration;
-    c->rateChange2 = RadiansSquared(settings->maximumRateChange);
+    LabanLevelDerive(detector->coefficients.threshold2, &settings->gyroThreshold, kDerived, sizeof kDerived);
 }
 
 void LabanStillnessInitialise(LabanStillness *const detector, const LabanStillnessSettings *const settings) {
@@ -71,29 +72,23 @@ static float DeviationThenFollow(float *const mean, const float *const sum, cons
 }
 
 bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStillnessBlock *const block) {
-    bool finite = isfinite(block->duration);
-    for (size_t sensor = 0; sensor < 2; sensor++) {
-        finite = finite && LabanVectorIsFinite(block->sum[sensor], 3) && isfinite(block->squares[sensor]);
-    }
-    if (!finite || !(block->count > 0.0f) || block->duration < 0.0f) {
+    /* The block is floats only: its sums, squares and duration in a row. */
+    if (!LabanVectorIsFinite(&block->sum[0][0], 9) || !(block->count > 0.0f) || block->duration < 0.0f) {
         detector->quietTime = 0.0f;
         return false;
     }
     const LabanStillnessCoefficients *const c = &detector->coefficients;
     const float inverseCount = 1.0f / block->count;
     const float dt = block->duration;
-    float alpha = 1.0f; /* the first block: the means start as its own */
-    if (detector->initialised) {
-        detector->sinceField += dt;
-        /* dt/τ, but 1/n over the first blocks: the means start as plain averages, so that
-         * the first block's noise does not linger in them. */
-        const float steady = LabanLevelSteadyGain(dt, c->meanRate);
-        const float average = 1.0f / (detector->blocks + 1.0f);
-        alpha = average > steady ? average : steady;
-        if (average > steady) {
-            detector->blocks += 1.0f;
-        }
+    /* dt/τ, but 1/n over the first blocks (1 for the first: the means start as its own):
+     * the means start as plain averages, so that the first block's noise does not linger
+     * in them. */
+    bool averaging;
+    const float alpha = LabanLevelGain(dt, c->meanRate, detector->blocks, &averaging);
+    if (averaging) {
+        detector->blocks += 1.0f;
     }
+    detector->sinceField += dt; /* before the first block it counts nothing: no field has been seen */
     bool quiet = true;
     for (size_t sensor = 0; sensor < 2; sensor++) {
         const float deviation = DeviationThenFollow(detector->mean[sensor], block->sum[sensor],
@@ -151,16 +146,17 @@ void LabanStillnessUpdateField(LabanStillness *const detector, const float *cons
     }
     const float dt = detector->sinceField;
     detector->sinceField = 0.0f;
+    /* Averaged longer than the other sensors: the field's horizontal part is small
+     * (20 µT against 0.2-0.7 µT of noise), and turns shorter than this are seen anyway.
+     * The first field is the mean (a gain of 1 from the zeros it starts at). */
+    const float minimum = detector->coefficients.minimumDuration;
+    const float tau = 0.5f * minimum;
+    LabanVectorBlend(detector->fieldMean, magnetometer,
+                     detector->fieldInitialised && tau > dt ? dt / tau : 1.0f, 3);
     if (!detector->fieldInitialised) {
-        memcpy(detector->fieldMean, magnetometer, sizeof detector->fieldMean);
         detector->fieldInitialised = true;
         return;
     }
-    /* Averaged longer than the other sensors: the field's horizontal part is small
-     * (20 µT against 0.2-0.7 µT of noise), and turns shorter than this are seen anyway. */
-    const float minimum = detector->coefficients.minimumDuration;
-    const float tau = 0.5f * minimum;
-    LabanVectorBlend(detector->fieldMean, magnetometer, tau > dt ? dt / tau : 1.0f, 3);
     detector->fieldAge = detector->fieldAge < minimum ? detector->fieldAge + dt : detector->fieldAge;
     if (detector->quietTime < tau || detector->fieldAge < minimum) {
         return; /* the mean has not yet settled (into the quiet period, or at all) */
