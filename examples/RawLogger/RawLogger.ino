@@ -10,6 +10,7 @@
  */
 #include <Wire.h>
 #include <Laban.h>
+#include <core/LabanConfig.h>  // LABAN_TEXT (the umbrella header no longer brings it)
 
 static LabanI2cResult wireResult(uint8_t code) {
     return code == 0 ? LABAN_I2C_OK : code == 2 ? LABAN_I2C_NACK_ADDRESS : code == 3 ? LABAN_I2C_NACK_DATA
