@@ -6,7 +6,8 @@
 # Uno and against the firmware's budget (75 % of 32 KB flash, 75 % of 2 KB SRAM with the
 # measured peak stack counted; docs/firmware.md).
 #
-#   tools/firmware.sh [--quiet] [--ide] [--allow-oversize] SKETCH...   # SKETCH: a folder under examples/
+#   tools/firmware.sh [--quiet] [--ide] [--allow-oversize] SKETCH...   # SKETCH: a folder under examples/,
+#                                                                       # or the path of a NAME/NAME.ino
 #
 # Laban's build adds three avr-gcc options the IDE does not pass (a library cannot set
 # them): -mcall-prologues (functions save and restore registers through shared code),
@@ -59,7 +60,13 @@ ram_budget=1536        # 75 % of 2 KB
 
 status=0
 for sketch in "$@"; do
-  source="examples/$sketch/$sketch.ino"
+  if [[ "$sketch" == *.ino ]]; then
+    # A sketch outside examples/ (the benchmark's sim/board/probes/LabanFast): its path.
+    source="$sketch"
+    sketch="$(basename "$sketch" .ino)"
+  else
+    source="examples/$sketch/$sketch.ino"
+  fi
   [[ -f "$source" ]] || { echo "error: no sketch $source" >&2; exit 2; }
   out="$build_root/$sketch"
   mkdir -p "$out"
