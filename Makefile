@@ -30,6 +30,8 @@ ARDUINO_HARDWARE := /usr/share/arduino/hardware
 CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)
 # The main sketch's ELF for the Uno: the firmware-in-the-loop tests (tests/python/test_firmware_*.py) run it.
 FIRMWARE_ELF := build/firmware/LabanFirmware/LabanFirmware.ino.elf
+# The firmware at 1 Mbaud, for the firmware benchmark (sim/board/probes/LabanFast).
+FAST_ELF := build/firmware/LabanFast/LabanFast.ino.elf
 FIRMWARE_SOURCES := $(shell find src examples/LabanFirmware -type f) library.properties library.json tools/firmware.sh
 PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
 	CMakeLists.txt pyproject.toml
@@ -95,9 +97,9 @@ AVR_LINK := $(AVR_CC) -Wl,--gc-sections
 AVR_HEADERS := $(wildcard src/core/*.h sim/*.h sim/avr/*.h)
 AVR_CORE_OBJECTS := $(patsubst src/core/%.c,$(AVR_BUILD)/core/%.o,$(wildcard src/core/*.c))
 # One bench program per estimator, the baseline (none), and the runner's own probes.
-SIM_PROGRAMS := $(SIM_BUILD)/laban-sim $(foreach v,laban seed none probe,$(AVR_BUILD)/bench-$(v).elf) \
+SIM_PROGRAMS := $(SIM_BUILD)/laban-sim $(foreach v,laban seed none probe pipeline,$(AVR_BUILD)/bench-$(v).elf) \
 	$(AVR_BUILD)/silent.elf $(SIM_BUILD)/laban-board \
-	$(foreach p,BoardProbe TwiPoll,$(PROBE_BUILD)/$(p)/$(p).ino.elf)
+	$(foreach p,BoardProbe TwiPoll,$(PROBE_BUILD)/$(p)/$(p).ino.elf) $(FAST_ELF)
 
 sim: $(SIM_PROGRAMS)
 
@@ -155,6 +157,16 @@ $(AVR_BUILD)/bench-probe.elf: $(AVR_BUILD)/LabanBench.o $(AVR_BUILD)/probes/Laba
 
 $(AVR_BUILD)/silent.elf: $(AVR_BUILD)/probes/LabanSilent.o
 	$(AVR_LINK) -o $@ $^
+
+# The firmware's per-sample stages outside the estimator (decode and calibration, the
+# ATT and RAW lines), for benchmarks/firmware.py.
+$(AVR_BUILD)/bench-pipeline.elf: $(AVR_BUILD)/LabanBench.o $(AVR_BUILD)/LabanBenchPipeline.o $(AVR_CORE_OBJECTS)
+	$(AVR_LINK) -Wl,-Map=$(@:.elf=.map) -o $@ $^ -lm
+
+# The firmware at 1 Mbaud (benchmarks/firmware.py): the library built as make firmware
+# builds it (tools/firmware.sh), kept when it does not fit the Uno, as the tests' ELF is.
+$(FAST_ELF): sim/board/probes/LabanFast/LabanFast.ino $(FIRMWARE_SOURCES) $(STAMPS)/apt
+	tools/firmware.sh --quiet --allow-oversize $< || { rm -f $@; exit 1; }
 
 # --- the C unit tests on an emulated Cortex-M (tests/arm, README's Tests) ----------
 # Every tests/c/test_*.c, unchanged, with the core, for two CPUs of QEMU's Arm MPS2
@@ -226,7 +238,7 @@ test-lint: $(STAMPS)/package
 	$(BIN)/ruff check python tests/python benchmarks sim
 	$(BIN)/ruff format --check python tests/python benchmarks sim
 	$(BIN)/mypy --config-file pyproject.toml -p laban
-	$(BIN)/mypy --config-file pyproject.toml sim/avr_bench.py
+	$(BIN)/mypy --config-file pyproject.toml sim/avr_bench.py benchmarks/firmware.py
 
 test-python: $(STAMPS)/package sim $(FIRMWARE_ELF)
 	$(BIN)/python -m pytest
