@@ -1,8 +1,9 @@
 """Laban's benchmarks, written as a Markdown report with plots: the orientation
 estimators against the public reference filters on the BROAD trials and the digital
 twin's scenarios (accuracy and µs/sample), the estimators on the ATmega328P in
-simavr (cycles, flash, RAM and stack against their budget: sim/avr_bench.py), and
-the C core's other batch paths against reference tools, all in the same process, on
+simavr (cycles, flash, RAM and stack against their budget: sim/avr_bench.py), the
+whole firmware there (its stages, sustainable rate, serial throughput and sizes:
+benchmarks/firmware.py), and the C core's other batch paths against reference tools, all in the same process, on
 the same data.
 
     python benchmarks/run.py --output docs/benchmarks.md
@@ -275,8 +276,12 @@ def diagnosis_section(
 
 
 def avr_section(jobs: int) -> list[str]:
-    """The estimators on the ATmega328P in simavr (sim/avr_bench.py; `make bench` builds it first)."""
+    """The estimators on the ATmega328P in simavr (sim/avr_bench.py; `make bench` builds
+    it first), then the whole firmware there (benchmarks/firmware.py), which reuses the
+    estimators' figures."""
     sys.path.insert(0, str(ROOT / "sim"))
+    import firmware
+
     import avr_bench
 
     reports = {}
@@ -287,7 +292,10 @@ def avr_section(jobs: int) -> list[str]:
             reports[(estimator, rate)] = report
             print(f"ATmega328P, {estimator} at {rate:g} Hz ({time.perf_counter() - started:.0f} s of simulation):")
             print(report.text())
-    return avr_bench.markdown(reports)
+    started = time.perf_counter()
+    firmware_lines = firmware.section(reports, jobs=jobs)
+    print(f"the firmware on the ATmega328P: {time.perf_counter() - started:.0f} s")
+    return avr_bench.markdown(reports) + firmware_lines
 
 
 def main() -> None:
