@@ -444,10 +444,11 @@ LabanQuaternion LabanFilterGetQuaternion(const LabanFilter *const filter) {
     float turn[2];
     float product[4];
     float q[4];
-    LabanLevelCompose(turn, filter->coefficients.declinationTurn, filter->heading);
+    /* The turns' product as it is: the Newton step below scales the whole quaternion to
+     * unit length (the strapdown's norm grows by up to 1e-5 within a block; the two unit
+     * turns' product is a rounding away from it). */
+    LabanLevelTurnProduct(turn, filter->coefficients.declinationTurn, filter->heading, 2);
     LabanVectorMultiply(product, filter->inclination, filter->strapdown);
-    /* Scaled to unit length by one Newton step (the strapdown's norm grows by up to 1e-5
-     * within a block). */
     LabanLevelTurnProduct(q, turn, product, 4);
     UnitStep(q);
     const LabanQuaternion unit = {q[0], q[1], q[2], q[3]};

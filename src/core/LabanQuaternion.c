@@ -48,14 +48,18 @@ bool LabanQuaternionNormalise(const LabanQuaternion q, LabanQuaternion *const un
 LabanEuler LabanQuaternionToEuler(const LabanQuaternion q) {
     /* LabanAngle's atan2 (degrees, no libm: the same bits on the host and the AVR, and
      * on the AVR no atan2, asin and their tables linked in); pitch = asin(s) written as
-     * atan2(s, sqrt((1 - s)(1 + s))), which keeps its precision near ±90°. */
+     * atan2(s, sqrt((1 - s)(1 + s))), which keeps its precision near ±90°. Roll and yaw
+     * take atan2(a, 1/2 - b) for atan2(2a, 1 - 2b): halving both is exact (a power of
+     * two; LabanAngleAtan2 only compares, adds and divides them), so the same bits for
+     * four multiplications fewer; y² is shared. */
     LabanEuler euler;
-    const float roll = LabanAngleAtan2(2.0f * (q.w * q.x + q.y * q.z), 1.0f - 2.0f * (q.x * q.x + q.y * q.y));
+    const float yy = q.y * q.y;
+    const float roll = LabanAngleAtan2(q.w * q.x + q.y * q.z, 0.5f - (q.x * q.x + yy));
     euler.roll = roll >= 180.0f ? roll - 360.0f : roll;
     float sinPitch = 2.0f * (q.w * q.y - q.x * q.z);
     sinPitch = sinPitch > 1.0f ? 1.0f : (sinPitch < -1.0f ? -1.0f : sinPitch);
     euler.pitch = LabanAngleAtan2(sinPitch, sqrtf((1.0f - sinPitch) * (1.0f + sinPitch)));
-    const float yaw = LabanAngleAtan2(2.0f * (q.w * q.z + q.x * q.y), 1.0f - 2.0f * (q.y * q.y + q.z * q.z));
+    const float yaw = LabanAngleAtan2(q.w * q.z + q.x * q.y, 0.5f - (yy + q.z * q.z));
     /* -yaw is within [-180, 180]: into [0, 360) as LabanWrap360 does, without its fmodf. */
     const float heading = yaw <= 0.0f ? -yaw : 360.0f - yaw;
     euler.heading = heading >= 360.0f ? 0.0f : heading;
