@@ -2,14 +2,16 @@
  * @file LabanNumber.c
  * @brief Decimal ⇄ float32 with a 64-bit integer kept in bytes.
  *
- * Both directions scale an integer M·2^e by a power of ten, 10^k = 5^k·2^k: the 2^k
+ * Reading scales an integer M·2^e by a power of ten, 10^k = 5^k·2^k: the 2^k
  * goes to e, and each factor 5 is one multiplication or one long division of M by 5,
  * byte by byte, with M renormalised to 56 significant bits after each and whatever
  * the division or a renormalisation cuts off noted as a sticky bit. So every step
  * changes the value by less than 2^-55 of itself (at most 65 steps: under 2^-49 in
  * all), far below a float32's 2^-24: the result is always within one float32 step of
  * the correctly rounded one, and is that one but within 2^-49 of a half-way point
- * (LabanNumber.h); from integer operations only (the same bits on every target), and
+ * (LabanNumber.h). Writing needs no such scaling: the float times 10^decimals (at
+ * most 9) fits the 8 bytes exactly and is rounded once (LabanNumberFormatFixed). All
+ * from integer operations only (the same bits on every target), and
  * byte loops are what the ATmega328P runs in the least code.
  */
 #include "LabanNumber.h"
@@ -206,7 +208,9 @@ static size_t Nothing(char *const out, const size_t capacity) {
 }
 
 /* '-' when negative, magnitude's decimal digits with a '.' before the last `decimals`
- * of them (a zero before the point, and zeros after it, as needed), and a NUL. */
+ * of them (a zero before the point, and zeros after it, as needed), and a NUL. Below
+ * 2^16 by 16-bit divisions: on the AVR a library loop of 16 steps where a 32-bit one
+ * takes 32. */
 static size_t WriteDecimal(uint32_t magnitude, const bool negative, const uint8_t decimals, char *const out,
                            const size_t capacity) {
     char text[LABAN_NUMBER_FIXED_MAX];
@@ -215,8 +219,14 @@ static size_t WriteDecimal(uint32_t magnitude, const bool negative, const uint8_
         if (count == decimals && count != 0) {
             *--start = '.';
         }
-        *--start = (char)('0' + magnitude % 10u);
-        magnitude /= 10u;
+        if ((uint16_t)(magnitude >> 16) != 0) {
+            *--start = (char)('0' + magnitude % 10u);
+            magnitude /= 10u;
+        } else {
+            const uint16_t low = (uint16_t)magnitude;
+            *--start = (char)('0' + low % 10u);
+            magnitude = low / 10u;
+        }
     }
     if (negative) {
         *--start = '-';
@@ -235,33 +245,33 @@ size_t LabanNumberFormatFixed(const float value, const uint8_t decimals, char *c
     memcpy(&bits, &value, sizeof bits);
     const uint16_t upper = (uint16_t)(bits >> 16);
     const uint8_t biased = (uint8_t)(upper >> 7);
-    if (decimals > LABAN_NUMBER_DECIMALS_MAX || biased == 0xFFu) {
+    /* From 2^31 on (biased exponent 158), NaN and ±inf (255) included: nothing. */
+    if (decimals > LABAN_NUMBER_DECIMALS_MAX || biased > 157u) {
         return Nothing(out, capacity);
     }
-    /* |value| = M·2^e: the float's 24 bits in M's bytes 4..6 */
+    /* |value| = M·2^e: the float's 24 bits in M's bytes 1..3, so e < 0. */
     uint8_t m[LABAN_NUMBER_BYTES] = {0};
-    m[4] = (uint8_t)bits;
-    m[5] = (uint8_t)(bits >> 8);
-    m[6] = (uint8_t)(upper & 0x7Fu);
-    int16_t e = -181;
+    m[1] = (uint8_t)bits;
+    m[2] = (uint8_t)(bits >> 8);
+    m[3] = (uint8_t)(upper & 0x7Fu);
+    int16_t e = -157;
     if (biased != 0) {
-        m[6] |= 0x80u;
-        e = (int16_t)(biased - 182);
+        m[3] |= 0x80u;
+        e = (int16_t)(biased - 158);
     }
-    if ((bits & 0x7FFFFFFFul) != 0) {
-        const uint8_t sticky = Scale(m, &e, (int16_t)decimals);
-        if (e > -25) {
-            return Nothing(out, capacity); /* at least 2^55·2^-24 */
-        }
-        Round(m, e, 0, sticky);
-        if ((m[3] & 0x80u) != 0) {
-            return Nothing(out, capacity); /* 2^31 */
-        }
+    /* |value|·10^decimals exactly, M·10^decimals·2^e (M·10^decimals is below
+     * 2^32·10^9 < 2^62: the 8 bytes hold it), rounded to an integer, to nearest, ties
+     * to even (whole bytes first, then bits: Round). Exact, where scaling by 5s is
+     * within a step (LabanNumberRead). */
+    for (uint8_t i = 0; i < decimals; i++) {
+        (void)MultiplyAdd(m, 10, 0);
     }
-    uint32_t scaled = 0;
-    for (uint8_t i = 4; i-- > 0;) {
-        scaled = (scaled << 8) | m[i];
+    Round(m, e, 0, 0);
+    if (((m[3] & 0x80u) | m[4] | m[5] | m[6] | m[7]) != 0) {
+        return Nothing(out, capacity); /* 2^31 or more */
     }
+    const uint32_t scaled =
+        (uint32_t)((uint32_t)m[3] << 24 | (uint32_t)m[2] << 16 | (uint16_t)((uint16_t)m[1] << 8 | m[0]));
     return WriteDecimal(scaled, scaled != 0 && (upper & 0x8000u) != 0, decimals, out, capacity);
 }
 
