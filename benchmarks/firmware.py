@@ -326,13 +326,15 @@ def section(avr_reports: dict[tuple[str, float], avr_bench.Report] | None = None
         avr_reports = {(e, 200.0): avr_bench.bench_twin(e, 200.0, jobs=jobs) for e in avr_bench.ESTIMATORS}
     stages = pipeline_stages()
     print(f"firmware stages: {stages}")
+    # Every example built first (the runs below need their ELFs): as the IDE builds them
+    # (build/firmware-ide), then as Laban builds them (build/firmware, what the runs use).
+    ide, ours = build_sizes(True), build_sizes(False)
     jobs_list = [(115_200, rate, "att") for rate in RATES_HZ]
     jobs_list += [(baud, 200.0, mode) for baud in ELF_BY_BAUD for mode in MODES if (baud, mode) != (115_200, "att")]
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         runs = list(pool.map(lambda job: run_board(*job), jobs_list))
         sketch_runs = dict(zip(SKETCHES, pool.map(run_sketch, SKETCHES), strict=True))
     by_job = {(r.baud, r.rate, r.mode): r for r in runs}
-    ours, ide = build_sizes(False), build_sizes(True)
     elapsed = time.perf_counter() - started
 
     laban = avr_reports[("laban", 200.0)]

@@ -1,0 +1,55 @@
+"""The example sketches build as the Arduino IDE builds a library's examples (the
+library found by its #include, compiled from src/, the IDE's options only), with
+Debian's toolchain (arduino-builder, gcc-avr, arduino-core-avr): tools/firmware.sh --ide.
+Their sizes are measured by make bench (docs/benchmarks.md), not asserted here, except
+what the Uno cannot hold at all."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLES = sorted(path.name for path in (ROOT / "examples").iterdir() if (path / f"{path.name}.ino").is_file())
+#: The Uno (boards.txt: uno.upload.maximum_size, the ATmega328P's SRAM).
+UNO_FLASH = 32256
+UNO_SRAM = 2048
+
+
+@pytest.fixture(scope="module")
+def ide_build() -> str:
+    result = subprocess.run(
+        [str(ROOT / "tools" / "firmware.sh"), "--ide", "--allow-oversize", *EXAMPLES],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    return result.stdout + result.stderr
+
+
+def test_the_examples_are_the_four_sketches() -> None:
+    assert EXAMPLES == ["CalibrationHelper", "LabanFirmware", "Plotter", "RawLogger"]
+
+
+def test_every_example_builds_as_the_ide_builds_it_without_a_warning(ide_build: str) -> None:
+    assert "warnings in Laban's sources" not in ide_build, ide_build
+    for sketch in EXAMPLES:
+        elf = ROOT / "build" / "firmware-ide" / sketch / f"{sketch}.ino.elf"
+        assert elf.is_file(), f"{sketch}: no ELF\n{ide_build}"
+        log = (elf.parent / "build.log").read_text()
+        assert "-mcall-prologues" not in log, "the IDE's options only"
+
+
+def test_the_sizes_are_reported_and_the_raw_logger_fits_the_uno(ide_build: str) -> None:
+    sizes = {
+        Path(elf).stem.removesuffix(".ino"): (int(flash), int(ram))
+        for elf, flash, ram in re.findall(r"(\S+\.elf)\n\s+flash\s+(\d+) B.*\n\s+SRAM\s+(\d+) B", ide_build)
+    }
+    assert set(sizes) == set(EXAMPLES), ide_build
+    flash, ram = sizes["RawLogger"]
+    assert flash <= UNO_FLASH and ram <= UNO_SRAM, sizes
