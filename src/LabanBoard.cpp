@@ -53,12 +53,46 @@ LabanResetCause ResetCause() {
     return LABAN_RESET_UNKNOWN;
 }
 
+LabanI2cResult WireRead(void *const context, const uint8_t address, const uint8_t reg, uint8_t *const data,
+                        const uint8_t length) {
+    TwoWire &wire = *static_cast<TwoWire *>(context);
+    wire.beginTransmission(address);
+    wire.write(reg);
+    const LabanI2cResult result = FromWire(wire.endTransmission(false));
+    if (result != LABAN_I2C_OK) {
+        return result;
+    }
+    wire.clearWireTimeoutFlag();
+    const uint8_t received = wire.requestFrom(address, length, static_cast<uint8_t>(true));
+    for (uint8_t index = 0; index < received && index < length; index++) {
+        data[index] = static_cast<uint8_t>(wire.read());
+    }
+    if (received == length) {
+        return LABAN_I2C_OK;
+    }
+    return wire.getWireTimeoutFlag() ? LABAN_I2C_TIMEOUT : LABAN_I2C_SHORT;
+}
+
+LabanI2cResult WireWrite(void *const context, const uint8_t address, const uint8_t reg, const uint8_t value) {
+    TwoWire &wire = *static_cast<TwoWire *>(context);
+    wire.beginTransmission(address);
+    wire.write(reg);
+    wire.write(value);
+    return FromWire(wire.endTransmission(true));
+}
+
 }  // namespace
 
+LabanI2c LabanWireTransport(TwoWire &wire) {
+    LabanI2c transport;
+    transport.read = WireRead;
+    transport.write = WireWrite;
+    transport.context = &wire;
+    return transport;
+}
+
 LabanBoard::LabanBoard(TwoWire &wire, HardwareSerial &serial) : wire_(wire), serial_(serial) {
-    io_.i2c.read = Read;
-    io_.i2c.write = Write;
-    io_.i2c.context = this;
+    io_.i2c = LabanWireTransport(wire);
     io_.eeprom.read = EepromRead;
     io_.eeprom.write = EepromWrite;
     io_.eeprom.ready = EepromReady;
@@ -87,34 +121,6 @@ void LabanBoard::begin(const LabanDeviceSettings *settings) {
 
 void LabanBoard::poll() {
     LabanDevicePoll(&device_);
-}
-
-LabanI2cResult LabanBoard::Read(void *const context, const uint8_t address, const uint8_t reg, uint8_t *const data,
-                                const uint8_t length) {
-    TwoWire &wire = static_cast<LabanBoard *>(context)->wire_;
-    wire.beginTransmission(address);
-    wire.write(reg);
-    const LabanI2cResult result = FromWire(wire.endTransmission(false));
-    if (result != LABAN_I2C_OK) {
-        return result;
-    }
-    wire.clearWireTimeoutFlag();
-    const uint8_t received = wire.requestFrom(address, length, static_cast<uint8_t>(true));
-    for (uint8_t index = 0; index < received && index < length; index++) {
-        data[index] = static_cast<uint8_t>(wire.read());
-    }
-    if (received == length) {
-        return LABAN_I2C_OK;
-    }
-    return wire.getWireTimeoutFlag() ? LABAN_I2C_TIMEOUT : LABAN_I2C_SHORT;
-}
-
-LabanI2cResult LabanBoard::Write(void *const context, const uint8_t address, const uint8_t reg, const uint8_t value) {
-    TwoWire &wire = static_cast<LabanBoard *>(context)->wire_;
-    wire.beginTransmission(address);
-    wire.write(reg);
-    wire.write(value);
-    return FromWire(wire.endTransmission(true));
 }
 
 uint8_t LabanBoard::EepromRead(void *, const uint16_t address) {

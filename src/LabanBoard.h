@@ -18,6 +18,14 @@
 
 #include "core/LabanDevice.h"
 
+/**
+ * Laban's I2C transport (core/LabanI2c.h) over a TwoWire: register reads with a repeated
+ * start, single-register writes, Wire's results and its timeout flag turned into
+ * LabanI2cResult. The caller begins the bus (and sets its clock and timeout); the
+ * transport keeps a pointer to `wire`.
+ */
+LabanI2c LabanWireTransport(TwoWire &wire);
+
 class LabanBoard {
 public:
     /** The bus and the port the board uses (not opened until begin). */
@@ -37,8 +45,6 @@ public:
     const LabanDevice &device() const { return device_; }
 
 private:
-    static LabanI2cResult Read(void *context, uint8_t address, uint8_t reg, uint8_t *data, uint8_t length);
-    static LabanI2cResult Write(void *context, uint8_t address, uint8_t reg, uint8_t value);
     static uint8_t EepromRead(void *context, uint16_t address);
     static void EepromWrite(void *context, uint16_t address, uint8_t value);
     static bool EepromReady(void *context);

@@ -10,35 +10,12 @@
  */
 #include <Wire.h>
 #include <Laban.h>
-#include <core/LabanConfig.h>  // LABAN_TEXT (the umbrella header no longer brings it)
-
-static LabanI2cResult wireResult(uint8_t code) {
-    return code == 0 ? LABAN_I2C_OK : code == 2 ? LABAN_I2C_NACK_ADDRESS : code == 3 ? LABAN_I2C_NACK_DATA
-         : code == 5 ? LABAN_I2C_TIMEOUT : LABAN_I2C_OTHER;
-}
-
-static LabanI2cResult readRegisters(void *, uint8_t address, uint8_t reg, uint8_t *data, uint8_t length) {
-    Wire.beginTransmission(address);
-    Wire.write(reg);
-    const LabanI2cResult result = wireResult(Wire.endTransmission(false));
-    if (result != LABAN_I2C_OK) return result;
-    const uint8_t received = Wire.requestFrom(address, length);
-    for (uint8_t i = 0; i < received; i++) data[i] = Wire.read();
-    return received == length ? LABAN_I2C_OK : LABAN_I2C_SHORT;
-}
-
-static LabanI2cResult writeRegister(void *, uint8_t address, uint8_t reg, uint8_t value) {
-    Wire.beginTransmission(address);
-    Wire.write(reg);
-    Wire.write(value);
-    return wireResult(Wire.endTransmission());
-}
 
 static void sendCharacter(void *, char character) {
     Serial.write(character);
 }
 
-static const LabanI2c i2c = {readRegisters, writeRegister, NULL};
+static LabanI2c i2c;  // Wire, through the library's transport (LabanWireTransport)
 static LabanSensorSetup sensors;
 static LabanLine line;
 static uint32_t sample = 0;
@@ -48,6 +25,7 @@ void setup() {
     Wire.begin();
     Wire.setClock(400000UL);
     Wire.setWireTimeout(25000UL, true);
+    i2c = LabanWireTransport(Wire);
     LabanLineInitialise(&line, sendCharacter, NULL);
     LabanLinePrint(&line, LABAN_LINE_HELLO, LABAN_TEXT("Laban,%S,rawlogger"), LABAN_TEXT(LABAN_VERSION));
 

@@ -19,6 +19,7 @@
 #include "LabanCalText.h"
 #include "LabanCalibration.h"
 #include "LabanCommand.h"
+#include "LabanConfig.h"
 #include "LabanConvention.h"
 #include "LabanDevice.h"
 #include "LabanEarth.h"
