@@ -325,7 +325,7 @@ def section(avr_reports: dict[tuple[str, float], avr_bench.Report] | None = None
     if avr_reports is None:
         avr_reports = {(e, 200.0): avr_bench.bench_twin(e, 200.0, jobs=jobs) for e in avr_bench.ESTIMATORS}
     stages = pipeline_stages()
-    print(f"firmware stages: {stages}")
+    print(f"firmware stages: {stages}", file=sys.stderr)
     # Every example built first (the runs below need their ELFs): as the IDE builds them
     # (build/firmware-ide), then as Laban builds them (build/firmware, what the runs use).
     ide, ours = build_sizes(True), build_sizes(False)
