@@ -1,0 +1,172 @@
+"""The simulated board behind a pseudo-terminal: the real firmware in laban-board
+(SimBoard), its serial port on the slave side of a pty, so that a program opens it with
+pyserial exactly as it opens a board's USB serial port (`laban record --port sim`).
+
+A thread pumps the bytes: what the program writes to the slave goes to the board's
+serial input, the board's lines come out of the slave. Simulated time runs as fast as
+the program reads (a full pty buffer holds the simulation back), or with the wall
+clock (realtime=True). Opening a real Uno's port resets it (DTR): the bridge's board
+is powered on by start(), which the opener calls once the port is open, so that the
+banner comes after the open as it does on the hardware.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import select
+import subprocess
+import threading
+import tty
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..twin.board import Simulation
+from .protocol import RawSample
+from .sim import SimBoard, SimBoardEndedError
+
+__all__ = ["UNO_FLASH", "SimBridge", "SimTruth", "find_firmware", "flash_size_for"]
+
+#: The Uno's flash for a sketch (boards.txt uno.upload.maximum_size).
+UNO_FLASH = 32256
+#: Program memory given to the simulated part for a build that does not fit the Uno.
+LARGE_FLASH = 131072
+
+
+def find_firmware() -> Path:
+    """The main sketch's ELF: $LABAN_FIRMWARE, else make firmware's under the working directory."""
+    candidates = []
+    if os.environ.get("LABAN_FIRMWARE"):
+        candidates.append(Path(os.environ["LABAN_FIRMWARE"]))
+    candidates.append(Path.cwd() / "build" / "firmware" / "LabanFirmware" / "LabanFirmware.ino.elf")
+    for candidate in candidates:
+        if candidate.is_file():
+            return candidate
+    raise FileNotFoundError(
+        "the firmware ELF was not found: build it (make firmware) and run from the repository, "
+        "or set LABAN_FIRMWARE to its path"
+    )
+
+
+def flash_size_for(elf: Path) -> int | None:
+    """None (the ATmega328P's 32 KB) when the ELF fits the Uno; else 128 KB, with a
+    warning that such a build never runs on an Uno (avr-size measures .text + .data)."""
+    try:
+        output = subprocess.run(["avr-size", str(elf)], check=True, capture_output=True, text=True).stdout
+        text, data = (int(value) for value in output.split("\n")[1].split()[:2])
+    except (OSError, subprocess.CalledProcessError, ValueError, IndexError):
+        return LARGE_FLASH  # not measurable here: room for any build
+    if text + data <= UNO_FLASH:
+        return None
+    warnings.warn(
+        f"{elf.name} is {text + data} B, over the Uno's {UNO_FLASH} B: simulated with 128 KB of flash "
+        "(it does not run on an Uno)",
+        UserWarning,
+        stacklevel=2,
+    )
+    return LARGE_FLASH
+
+
+class SimTruth:
+    """The twin's true orientation for RAW samples: the first sample's counts are found
+    among the twin's MPU6050 bursts (one per sample: the twin made at the fusion rate),
+    which ties the board's sample index to the twin's rows."""
+
+    def __init__(self, simulation: Simulation) -> None:
+        self.bursts = np.frombuffer(simulation.imu.bursts.tobytes(), dtype=">i2").reshape(-1, 7).astype(np.int64)
+        truth = simulation.log.truth
+        if truth is None:
+            raise ValueError("the simulation has no truth")
+        self.truth = truth
+        self.offset: int | None = None
+
+    def __call__(self, samples: list[RawSample]) -> NDArray[np.float64]:
+        out = np.full((len(samples), 4), np.nan)
+        for row, sample in enumerate(samples):
+            if self.offset is None:
+                counts = [*sample.accel, sample.temperature, *sample.gyro]
+                match = np.flatnonzero((self.bursts == counts).all(axis=1))
+                if len(match) != 1:
+                    continue
+                self.offset = int(match[0]) - sample.sample
+            index = sample.sample + self.offset
+            if 0 <= index < len(self.truth):
+                out[row] = self.truth[index]
+        return out
+
+
+class SimBridge:
+    """SimBoard on a pty: `path` is the slave's name, for serial.Serial(path).
+
+    Args:
+        board: the SimBoard (not started: start() starts it).
+        step: simulated seconds run between looks at the program's input.
+        mangle: a test hook: each line (with its "\\r\\n") goes through it on its way out.
+    """
+
+    def __init__(self, board: SimBoard, *, step: float = 0.02, mangle: Callable[[bytes], bytes] | None = None) -> None:
+        self.board = board
+        self.step = step
+        self.mangle = mangle
+        self._master, self._slave = os.openpty()
+        tty.setraw(self._slave)  # no echo, no line editing before the program opens it
+        os.set_blocking(self._master, False)
+        self.path = os.ttyname(self._slave)
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        #: Why the pump ended (an exception's text), or None.
+        self.error: str | None = None
+
+    def start(self) -> None:
+        """Powers the board on and starts pumping."""
+        self.board.start()
+        self._thread = threading.Thread(target=self._pump, name="laban-sim-bridge", daemon=True)
+        self._thread.start()
+
+    def close(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=10.0)
+        self.board.close()
+        for fd in (self._master, self._slave):
+            with contextlib.suppress(OSError):
+                os.close(fd)
+
+    def __enter__(self) -> SimBridge:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def _pump(self) -> None:
+        try:
+            while not self._stop.is_set():
+                readable, _, _ = select.select([self._master], [], [], 0)
+                if readable:
+                    try:
+                        data = os.read(self._master, 4096)
+                    except BlockingIOError:
+                        data = b""
+                    if data:
+                        self.board.send(data)
+                for line in self.board.run(self.step):
+                    out = line.text + b"\r\n"
+                    self._write(self.mangle(out) if self.mangle is not None else out)
+                if self.board.ended is not None:
+                    return
+        except SimBoardEndedError:
+            return
+        except Exception as error:  # the program sees the port go quiet; the reason is kept
+            self.error = f"{type(error).__name__}: {error}"
+
+    def _write(self, data: bytes) -> None:
+        view = memoryview(data)
+        while view and not self._stop.is_set():
+            _, writable, _ = select.select([], [self._master], [], 0.1)
+            if writable:
+                with contextlib.suppress(BlockingIOError):
+                    view = view[os.write(self._master, view) :]
