@@ -1,0 +1,76 @@
+"""Commands that talk to a board over its serial port (or to the simulated board)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from ..firmware.sim import SETUPS
+from ..twin.scenarios import SCENARIOS
+from .common import friendly_errors, main
+
+
+@main.command()
+@click.option(
+    "--port", required=True, help="Serial port (/dev/ttyUSB0, /dev/ttyACM0, COM3), or sim: the simulated board."
+)
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path), help="Log file.")
+@click.option("--duration", default=30.0, show_default=True, type=click.FloatRange(min=0.1), help="Seconds of samples.")
+@click.option("--baud", default=115200, show_default=True, type=int, help="The port's baud rate.")
+@click.option("--rate", default=100.0, show_default=True, type=float, help="Fusion rate asked of the board, Hz.")
+@click.option("--out", "out_rate", default=10.0, show_default=True, type=float, help="ATT line rate, Hz.")
+@click.option("--setup", default="gy521+gy271", show_default=True, type=click.Choice(SETUPS), help="sim: the sensors.")
+@click.option(
+    "--scenario", default="tour", show_default=True, type=click.Choice(list(SCENARIOS)), help="sim: the motion."
+)
+@click.option("--seed", default=1, show_default=True, type=int, help="sim: the twin's seed.")
+@click.option("--firmware", type=click.Path(dir_okay=False, exists=True, path_type=Path), help="sim: the ELF.")
+@friendly_errors
+def record(
+    port: str,
+    output: Path,
+    duration: float,
+    baud: int,
+    rate: float,
+    out_rate: float,
+    setup: str,
+    scenario: str,
+    seed: int,
+    firmware: Path | None,
+) -> None:
+    """Records a board's raw samples and its own estimates into a Laban log.
+
+    Waits for the board's banner (opening the port resets an Uno), reads its ranges,
+    chips and calibration, switches it to raw mode and writes each sample, decoded
+    as the board decodes it, with the board's roll, pitch and heading beside it.
+    Rows are flushed as they arrive: a crash or a kill loses nothing received.
+    Corrupt lines and sequence gaps are counted (at the end and in the log's
+    metadata), never written. --port sim runs the real firmware in the simulated
+    board behind a pseudo-terminal and adds the twin's truth columns.
+    """
+    from tqdm import tqdm
+
+    from ..firmware.recorder import RecordError, RecordSummary, open_port
+    from ..firmware.recorder import record as record_log
+
+    bar = tqdm(total=round(duration, 2), unit="s", desc="record", disable=None, leave=False, bar_format=None)
+
+    def show(summary: RecordSummary) -> None:
+        bar.n = round(min(summary.seconds, duration), 2)
+        rate_now = summary.rows / summary.wall_s if summary.wall_s > 0 else 0.0
+        bar.set_postfix_str(
+            f"{summary.rows} rows, {rate_now:.0f}/s, corrupt {summary.corrupt}, gaps {summary.lost}", refresh=True
+        )
+
+    try:
+        options = {"scenario": scenario, "seed": seed, "duration": duration, "setup": setup, "rate": rate}
+        with open_port(port, baud, firmware=firmware, **options) as p:  # type: ignore[arg-type]
+            summary = record_log(p, output, duration, rate=rate, out=out_rate, progress=show)
+    except RecordError as error:
+        raise click.ClickException(str(error)) from None
+    finally:
+        bar.close()
+    click.echo(summary.report())
+    for message in summary.messages:
+        click.echo(f"board: {message}", err=True)

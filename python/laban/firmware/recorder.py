@@ -1,0 +1,436 @@
+"""Recording a board over its serial port into a Laban log (`laban record`).
+
+    with open_port("/dev/ttyUSB0") as port:
+        summary = record(port, "walk.csv", duration=30.0)
+
+The recorder waits for the board's banner (opening an Uno's port resets it), reads its
+capability and calibration ($LBCONF), switches it to raw mode at a rate that fits the
+port, and writes every RAW sample, decoded by the C core (record.raw_to_log), as a log
+row as soon as it is complete: the board's own estimate (its ATT line for that sample)
+in the estimate columns, and, from the simulated board, the twin's truth. Rows are
+flushed to the file as they come, so a crash or a kill loses nothing that arrived but
+the one sample still waiting for its ATT line. Corrupt lines and sequence gaps are
+counted, never written as data; at the end they go into the log's metadata.
+
+`open_port("sim", ...)` runs the real firmware in the simulated board behind a
+pseudo-terminal (bridge.SimBridge) and opens that with pyserial: the same code path.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import os
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+import pandas as pd
+import serial
+from numpy.typing import NDArray
+
+from ..logfile import ACCEL, EULER, FORMAT_VERSION, GYRO, MAG, MAGIC, TRUTH, UNITS
+from .protocol import Attitude, Line, ProtocolError, RawSample, SequenceCheck, command, parse_line
+from .record import Capability, raw_to_log
+
+__all__ = ["RecordError", "RecordSummary", "Recorder", "open_port", "record"]
+
+#: Seconds to wait for the banner after opening the port.
+BANNER_TIMEOUT = 5.0
+#: Raw mode at 115200 baud: a RAW line per sample (about 75 characters) at 100 Hz and
+#: ATT at 10 Hz use about 70 % of the port. With ATT at 50 Hz (docs/benchmarks.md's
+#: throughput table: raw mode does not keep up at 200 Hz) the simulated board skipped
+#: a RAW line ("late") every second or so; at 10 Hz none in 8 s runs.
+DEFAULT_RATE = 100.0
+DEFAULT_OUT = 10.0
+
+TruthSource = Callable[[list[RawSample]], NDArray[np.float64]]
+
+
+class RecordError(RuntimeError):
+    """A recording could not start or went wrong: one line naming the cause and the fix."""
+
+
+@dataclass
+class RecordSummary:
+    """What a recording got."""
+
+    path: Path
+    rows: int = 0
+    corrupt: int = 0  #: lines that failed their checksum or were cut short
+    lost: int = 0  #: lines missing from the sequence numbers
+    resets: int = 0  #: banners after the first (the board restarted)
+    skipped_samples: int = 0  #: jumps in the RAW sample index
+    seconds: float = 0.0  #: the samples' time span
+    wall_s: float = 0.0
+    messages: list[str] = field(default_factory=list)  #: WARN and ERR lines
+
+    def report(self) -> str:
+        rate = self.rows / self.seconds if self.seconds > 0 else 0.0
+        return (
+            f"wrote {self.path}: {self.rows} samples over {self.seconds:.2f} s ({rate:.1f} Hz); "
+            f"corrupt lines {self.corrupt}, sequence gaps {self.lost} lines, samples skipped "
+            f"{self.skipped_samples}, board resets {self.resets}"
+        )
+
+
+@contextmanager
+def open_port(
+    port: str,
+    baud: int = 115200,
+    *,
+    scenario: str = "tour",
+    seed: int = 1,
+    duration: float = 30.0,
+    setup: str = "gy521+gy271",
+    rate: float = DEFAULT_RATE,
+    firmware: str | Path | None = None,
+    mangle: Callable[[bytes], bytes] | None = None,
+) -> Iterator[Port]:
+    """The board's serial port, opened with pyserial. "sim": the real firmware in the
+    simulated board (its twin doing `scenario` for `duration` s and a margin for the
+    boot, at `rate`, the fusion rate the recorder asks for: one burst per sample)
+    behind a pty; `mangle` is the bridge's test hook on each line it sends."""
+    bridge = None
+    truth: TruthSource | None = None
+    path = port
+    if port == "sim":
+        from .. import twin
+        from .bridge import SimBridge, SimTruth, find_firmware, flash_size_for
+        from .sim import SimBoard
+
+        elf = Path(firmware) if firmware is not None else find_firmware()
+        simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
+        board = SimBoard(elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_for(elf))
+        bridge = SimBridge(board, mangle=mangle)
+        truth = SimTruth(simulation)
+        path = bridge.path
+    try:
+        try:
+            handle = serial.Serial(path, baud, timeout=0.1, exclusive=True)
+        except serial.SerialException as error:
+            raise RecordError(_open_error(port, error)) from None
+        try:
+            if bridge is not None:
+                bridge.start()  # the board powers on now, as opening an Uno's port resets it
+            yield Port(port, handle, truth)
+        finally:
+            handle.close()
+    finally:
+        if bridge is not None:
+            bridge.close()
+
+
+def _open_error(port: str, error: serial.SerialException) -> str:
+    code = error.errno
+    text = str(error)
+    if code == errno.ENOENT or "No such file" in text:
+        return f"no serial port {port}: is the board plugged in? (Linux: ls /dev/ttyUSB* /dev/ttyACM*)"
+    if code in (errno.EBUSY, errno.EAGAIN) or "lock" in text.lower() or "busy" in text.lower():
+        return f"{port} is busy: another program (a serial monitor, the Arduino IDE, laban monitor) has it open"
+    if code == errno.EACCES or "Permission denied" in text:
+        return f"no permission to open {port}: add yourself to the dialout group (sudo usermod -aG dialout $USER)"
+    return f"cannot open {port}: {text}"
+
+
+class Port:
+    """An open serial port and the lines that come from it, with the counts every reader keeps."""
+
+    def __init__(self, name: str, handle: serial.Serial, truth: TruthSource | None = None) -> None:
+        self.name = name
+        self.handle = handle
+        self.truth = truth
+        self.sequence = SequenceCheck()
+        self.corrupt = 0
+        self.banners = 0
+        self._buffer = bytearray()
+        self._pushback: list[Line] = []
+        #: The last read timed out with nothing at all.
+        self.idle = False
+
+    def send(self, text: str) -> None:
+        self.handle.write(text.encode() + b"\n")
+        self.handle.flush()
+
+    def lines(self) -> list[Line]:
+        """The complete lines that have arrived (waits up to the port's timeout for some)."""
+        if self._pushback:
+            out, self._pushback = self._pushback, []
+            return out
+        data = self.handle.read(max(1, self.handle.in_waiting))
+        self.idle = not data
+        if not data:
+            return []
+        self._buffer += data
+        got: list[Line] = []
+        while True:
+            end = self._buffer.find(b"\n")
+            if end < 0:
+                break
+            raw = bytes(self._buffer[:end])
+            del self._buffer[: end + 1]
+            text = raw.decode("latin-1").rstrip("\r")
+            # A banner glued to a line a reset cut short: take it from its "$" on.
+            start = text.rfind("$LBHELLO,")
+            if start > 0:
+                text = text[start:]
+                if self.banners:
+                    self.corrupt += 1
+            if not text:
+                continue
+            try:
+                line = parse_line(text)
+            except ProtocolError:
+                if self.banners:  # before the first banner: half lines from before the open
+                    self.corrupt += 1
+                continue
+            if line.kind == "HELLO":
+                self.banners += 1
+            self.sequence.feed(line)
+            got.append(line)
+        if len(self._buffer) > 4096:  # no line end in 4 kB: not the Laban protocol
+            self._buffer.clear()
+            self.corrupt += 1
+        return got
+
+    def wait(self, accept: Callable[[Line], bool], timeout: float, what: str) -> tuple[Line, list[Line]]:
+        """The first line accepted within `timeout` wall seconds, and the lines before it."""
+        deadline = time.monotonic() + timeout
+        before: list[Line] = []
+        while time.monotonic() < deadline:
+            for index, line in enumerate(pending := self.lines()):
+                if accept(line):
+                    self._pushback = pending[index + 1 :]
+                    return line, before
+                before.append(line)
+        raise RecordError(f"no {what} from {self.name} within {timeout:g} s")
+
+
+@dataclass
+class _Setup:
+    capability: Capability
+    hello: Line
+    calibration: Line | None
+
+
+def _start(port: Port, rate: float, out: float, banner_timeout: float) -> _Setup:
+    try:
+        hello, _ = port.wait(lambda line: line.kind == "HELLO", banner_timeout, "banner")
+    except RecordError:
+        raise RecordError(
+            f"no Laban banner on {port.name} within {banner_timeout:g} s: is the Laban firmware flashed? "
+            f"(avrdude -p atmega328p -c arduino -P {port.name} -b 115200 -U flash:w:LabanFirmware.ino.hex, "
+            "or laban flash)"
+        ) from None
+    port.wait(lambda line: line.kind == "CAP", 10.0, "capability line (CAP) after the banner")
+
+    def answer(name: str) -> Callable[[Line], bool]:
+        return lambda line: line.kind in ("OK", "ERR") and bool(line.fields) and line.fields[0] == name
+
+    def ask(text: str, name: str) -> tuple[Line, list[Line]]:
+        port.send(text)
+        got, before = port.wait(answer(name), 3.0, f"answer to {text}")
+        if got.kind == "ERR":
+            raise RecordError(f"the board refused {text}: {','.join(got.fields)}")
+        return got, before
+
+    _, before = ask(command("CONF"), "conf")
+    calibration = next((line for line in reversed(before) if line.kind == "CAL"), None)
+    ask(command("RATE", f"{rate:g}"), "rate")
+    ask(command("OUT", f"{out:g}"), "out")
+    ask(command("MODE", "raw"), "mode")
+    cap, _ = port.wait(lambda line: line.kind == "CAP", 3.0, "capability line (CAP) of raw mode")
+    capability = Capability.from_line(cap)
+    return _Setup(capability, hello, calibration)
+
+
+class Recorder:
+    """Writes the log as rows come: the header first, then each sample's row, flushed."""
+
+    def __init__(self, path: Path, setup: _Setup, with_truth: bool, meta: dict[str, object]) -> None:
+        self.path = path
+        self.setup = setup
+        self.with_truth = with_truth
+        self.columns = ["t", *ACCEL, *GYRO, *MAG, *(TRUTH if with_truth else ()), *EULER, "sample", "temp", "flags"]
+        self.meta = meta
+        self._handle: IO[str] = path.open("w", encoding="utf-8", newline="\n")
+        self._header_lines = self._header().count("\n")
+        self._handle.write(self._header())
+        self._handle.flush()
+
+    def _header(self) -> str:
+        units = " ".join(f"{name}={UNITS[name]}" for name in self.columns if name in UNITS)
+        lines = [f"# {MAGIC}", f"# format: {FORMAT_VERSION}", f"# units: {units}"]
+        lines += [f"# {key}: {value}" for key, value in self.meta.items()]
+        return "\n".join(lines) + "\n" + ",".join(self.columns) + "\n"
+
+    def write(
+        self, samples: list[RawSample], attitude: list[Attitude | None], truth: NDArray[np.float64] | None
+    ) -> None:
+        if not samples:
+            return
+        log = raw_to_log(samples, self.setup.capability)
+        euler = np.array(
+            [(a.roll, a.pitch, np.nan if a.heading is None else a.heading) if a else (np.nan,) * 3 for a in attitude]
+        )
+        flags = np.array([np.nan if a is None else a.flags for a in attitude])
+        data: dict[str, Any] = {"t": log.t}
+        blocks: list[tuple[tuple[str, ...], NDArray[np.float64] | None]] = [
+            (ACCEL, log.acc),
+            (GYRO, log.gyr),
+            (MAG, log.mag),
+        ]
+        if self.with_truth:
+            blocks.append((TRUTH, truth if truth is not None else np.full((len(samples), 4), np.nan)))
+        blocks.append((EULER, euler))
+        for names, block in blocks:
+            assert block is not None
+            data.update({name: np.asarray(block[:, i], np.float32) for i, name in enumerate(names)})
+        data["sample"] = np.asarray(log.extra["sample"], np.float64)
+        data["temp"] = np.asarray(log.extra["temp"], np.float32)
+        data["flags"] = flags.astype(np.float32)
+        pd.DataFrame(data, columns=self.columns).to_csv(
+            self._handle, index=False, header=False, na_rep="", lineterminator="\n"
+        )
+        self._handle.flush()
+        os.fsync(self._handle.fileno())
+
+    def finish(self, final: dict[str, object]) -> None:
+        """Closes the file and puts the final counts into its metadata (the rows stay)."""
+        self._handle.close()
+        self.meta.update(final)
+        body = self.path.read_bytes()
+        rows = body.split(b"\n", self._header_lines)[-1]
+        temporary = self.path.with_name(self.path.name + ".tmp")
+        temporary.write_bytes(self._header().encode() + rows)
+        os.replace(temporary, self.path)
+
+
+def record(
+    port: Port,
+    output: str | Path,
+    duration: float = 30.0,
+    *,
+    rate: float = DEFAULT_RATE,
+    out: float = DEFAULT_OUT,
+    banner_timeout: float = BANNER_TIMEOUT,
+    progress: Callable[[RecordSummary], None] | None = None,
+) -> RecordSummary:
+    """Records `duration` seconds of samples (their own clock: sample index / rate) from
+    an open port into the log `output`; returns the counts. Rows are flushed as they come."""
+    started = time.monotonic()
+    setup = _start(port, rate, out, banner_timeout)
+    capability = setup.capability
+    keys = capability.keys
+    meta: dict[str, object] = {
+        "rate_hz": capability.rate_hz,
+        "source": "laban record",
+        "port": port.name,
+        "firmware": capability.firmware,
+        "reset_cause": setup.hello.fields[2] if len(setup.hello.fields) > 2 else "unknown",
+        "imu": keys.get("imu", "MPU6050"),
+        "mag_chip": capability.magnetometer,
+        "mag_axes": str(capability.mag_axes),
+        "accel_range": f"{capability.accel_range_g}g",
+        "gyro_range": f"{capability.gyro_range_dps}dps",
+        "dlpf": keys.get("dlpf", ""),
+        "estimator": keys.get("est", ""),
+        "out_hz": keys.get("out", ""),
+        "declination_deg": keys.get("decl", ""),
+        "calibration": keys.get("cal", ""),
+        "calibration_flags": keys.get("calflags", ""),
+    }
+    if setup.calibration is not None:
+        fields = setup.calibration.fields
+        meta["calibration_crc"] = next((f.split("=", 1)[1] for f in fields if f.startswith("crc=")), "")
+        meta["calibration_values"] = " ".join(f for f in fields if not f.startswith("crc="))
+    meta["estimate"] = "the board's ATT lines (roll, pitch, heading) on the rows of their samples"
+    output = Path(output)
+    writer = Recorder(output, setup, port.truth is not None, meta)
+    summary = RecordSummary(output)
+    base = (port.corrupt, port.sequence.lost, port.banners)
+    pending: RawSample | None = None
+    pending_att: Attitude | None = None
+    first: int | None = None
+    last_index: int | None = None
+    wall_limit = started + duration * 3.0 + 30.0
+
+    def flush(batch: list[RawSample], atts: list[Attitude | None]) -> None:
+        truth = port.truth(batch) if port.truth is not None and batch else None
+        writer.write(batch, atts, truth)
+        summary.rows += len(batch)
+
+    try:
+        done = False
+        while not done:
+            if time.monotonic() > wall_limit:
+                summary.messages.append(f"stopped: no {duration:g} s of samples within the wall-clock limit")
+                break
+            lines = port.lines()
+            batch: list[RawSample] = []
+            atts: list[Attitude | None] = []
+            for line in lines:
+                if line.kind == "RAW":
+                    try:
+                        sample = RawSample.from_line(line)
+                    except (ProtocolError, ValueError):
+                        port.corrupt += 1
+                        continue
+                    if pending is not None:
+                        batch.append(pending)
+                        atts.append(pending_att)
+                    pending, pending_att = sample, None
+                    if last_index is not None and sample.sample != last_index + 1:
+                        summary.skipped_samples += (sample.sample - last_index - 1) % 2**32
+                    last_index = sample.sample
+                    if first is None:
+                        first = sample.sample
+                    if (sample.sample - first) / capability.rate_hz >= duration:
+                        done = True
+                        break
+                elif line.kind == "ATT":
+                    try:
+                        attitude = Attitude.from_line(line)
+                    except (ProtocolError, ValueError):
+                        port.corrupt += 1
+                        continue
+                    if pending is not None and attitude.sample == pending.sample:
+                        pending_att = attitude
+                        batch.append(pending)
+                        atts.append(pending_att)
+                        pending = None
+                elif line.kind in ("WARN", "ERR"):
+                    summary.messages.append(line.text)
+            if port.idle and pending is not None:  # the port is quiet: no ATT is coming for it
+                batch.append(pending)
+                atts.append(pending_att)
+                pending = None
+            flush(batch, atts)
+            summary.corrupt = port.corrupt - base[0]
+            summary.lost = port.sequence.lost - base[1]
+            summary.resets = port.banners - base[2]
+            if first is not None and last_index is not None:
+                summary.seconds = (last_index - first + 1) / capability.rate_hz
+            summary.wall_s = time.monotonic() - started
+            if progress is not None:
+                progress(summary)
+        if pending is not None:
+            flush([pending], [pending_att])
+    finally:
+        with contextlib.suppress(serial.SerialException, OSError):
+            port.send(command("MODE", "att"))
+        summary.wall_s = time.monotonic() - started
+        writer.finish(
+            {
+                "samples": summary.rows,
+                "corrupt_lines": summary.corrupt,
+                "sequence_gaps": summary.lost,
+                "samples_skipped": summary.skipped_samples,
+                "board_resets": summary.resets,
+            }
+        )
+    return summary

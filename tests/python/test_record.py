@@ -1,0 +1,158 @@
+"""`laban record` (laban.firmware.recorder): the real firmware in the simulated board
+behind a pseudo-terminal, opened with pyserial as a real port is; the log's raw columns
+are the twin's register counts decoded, its truth the twin's, no line lost; corrupt
+lines counted and not written; a killed recording readable with every row so far;
+clear errors for a missing port, a busy one and a silent one."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+import tty
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from firmware_sim import FIRMWARE, ROOT, require_built
+from laban import mpu6050, twin
+from laban.cli import main
+from laban.firmware.recorder import DEFAULT_RATE, RecordError, open_port, record
+from laban.logfile import LogWarning, read_log
+
+SECONDS = 3.0
+
+
+@pytest.fixture(scope="module", autouse=True)
+def built() -> None:
+    require_built()
+
+
+def _quiet(function, *args, **kwargs):  # type: ignore[no-untyped-def]
+    """Runs with the oversize-firmware warning (the harness's note) allowed."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+        return function(*args, **kwargs)
+
+
+def _record(path: Path, **options: object):  # type: ignore[no-untyped-def]
+    def go():  # type: ignore[no-untyped-def]
+        with open_port("sim", duration=SECONDS, seed=3, firmware=FIRMWARE, **options) as port:  # type: ignore[arg-type]
+            return record(port, path, SECONDS)
+
+    return _quiet(go)
+
+
+def test_a_sim_recording_holds_the_twins_counts_and_truth(tmp_path: Path) -> None:
+    path = tmp_path / "sim.csv"
+    summary = _record(path)
+    assert summary.corrupt == 0 and summary.lost == 0 and summary.skipped_samples == 0 and summary.resets == 0
+    log = read_log(path)
+    assert log.meta["sequence_gaps"] == 0 and log.meta["corrupt_lines"] == 0
+    assert log.meta["firmware"] and log.meta["accel_range"] == "8g" and log.meta["calibration"] == "defaults"
+    assert len(log) == summary.rows >= SECONDS * DEFAULT_RATE
+    sample = log.extra["sample"].astype(np.int64)
+    np.testing.assert_array_equal(np.diff(sample), 1)
+
+    # The twin the bridge ran (deterministic: the same scenario, length, rate and seed).
+    sim = twin.simulate("tour", SECONDS + 6.0, rate=DEFAULT_RATE, seed=3)
+    decoded = mpu6050.decode(sim.imu.bursts, mpu6050.Mpu6050AccelRange.RANGE_8G, mpu6050.Mpu6050GyroRange.RANGE_500DPS)
+    acc = np.asarray(decoded.accelerometer, np.float32)
+    match = np.flatnonzero((acc == log.acc[0].astype(np.float32)).all(axis=1))
+    assert len(match) == 1, "the first row is one of the twin's samples"
+    rows = sample - sample[0] + int(match[0])
+    np.testing.assert_array_equal(log.acc.astype(np.float32), acc[rows])
+    np.testing.assert_array_equal(log.gyr.astype(np.float32), np.asarray(decoded.gyroscope, np.float32)[rows])
+    assert log.truth is not None and not np.isnan(log.truth).any()
+    assert sim.log.truth is not None
+    np.testing.assert_array_equal(log.truth.astype(np.float32), sim.log.truth[rows].astype(np.float32))
+    # The board's estimates: on the rows of its ATT lines (every 10th sample at 10 Hz).
+    assert log.euler is not None
+    assert 0.08 < np.mean(~np.isnan(log.euler[:, 0])) < 0.12
+
+
+def test_corrupt_lines_are_counted_and_not_written(tmp_path: Path) -> None:
+    mangled: list[int] = []
+    count = 0
+
+    def flip(line: bytes) -> bytes:
+        nonlocal count
+        if not line.startswith(b"$LBRAW,"):
+            return line
+        count += 1
+        if count % 25:
+            return line
+        mangled.append(int(line.split(b",")[2]))
+        return line[:8] + bytes([line[8] ^ 0x01]) + line[9:]
+
+    path = tmp_path / "corrupt.csv"
+    summary = _record(path, mangle=flip)
+    log = read_log(path)
+    sample = log.extra["sample"].astype(np.int64)
+    inside = [s for s in mangled if sample[0] < s < sample[-1]]
+    assert len(inside) >= 5
+    assert not set(inside) & set(sample.tolist()), "a corrupt line was written as data"
+    assert summary.corrupt == len(inside) == log.meta["corrupt_lines"]
+    assert summary.lost == summary.corrupt, "each dropped line is a gap in the sequence numbers"
+    assert len(log) + len(inside) == sample[-1] - sample[0] + 1
+
+
+def test_a_killed_recording_keeps_every_row_so_far(tmp_path: Path) -> None:
+    path = tmp_path / "killed.csv"
+    command = [sys.executable, "-c", "from laban.cli import main; main()"]
+    command += ["record", "--port", "sim", "--duration", "60", "-o", str(path)]
+    environment = {**os.environ, "LABAN_FIRMWARE": str(FIRMWARE)}
+    errors = (tmp_path / "stderr.txt").open("wb")
+    process = subprocess.Popen(
+        command, cwd=ROOT, env=environment, stdout=subprocess.DEVNULL, stderr=errors, start_new_session=True
+    )
+    try:
+        deadline = time.monotonic() + 30.0
+        rows = 0
+        while rows < 150 and time.monotonic() < deadline and process.poll() is None:
+            time.sleep(0.2)
+            rows = path.read_bytes().count(b"\n") - 30 if path.exists() else 0
+        assert process.poll() is None, (tmp_path / "stderr.txt").read_text()
+        seen = path.read_bytes().count(b"\n")
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+        errors.close()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", LogWarning)  # a row cut by the kill is dropped
+        log = read_log(path)
+    assert path.read_bytes().count(b"\n") >= seen
+    header = path.read_bytes().split(b"\nt,", 1)[0].count(b"\n") + 1
+    assert len(log) >= seen - header - 1
+    assert "corrupt_lines" not in log.meta  # the final counts never came
+    np.testing.assert_array_equal(np.diff(log.extra["sample"]), 1)
+
+
+def test_a_missing_port_is_one_clear_line() -> None:
+    result = CliRunner().invoke(main, ["record", "--port", "/dev/laban-no-such-port", "-o", "x.csv"])
+    assert result.exit_code == 1
+    assert "no serial port /dev/laban-no-such-port: is the board plugged in?" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_a_busy_port_and_a_silent_one() -> None:
+    master, slave = os.openpty()
+    try:
+        tty.setraw(slave)
+        name = os.ttyname(slave)
+        with open_port(name) as port:
+            with pytest.raises(RecordError, match=f"{name} is busy"), open_port(name):
+                pass
+            with pytest.raises(RecordError, match=f"no Laban banner on {name} within 0.5 s: is the Laban firmware"):
+                record(port, Path(os.devnull), 1.0, banner_timeout=0.5)
+    finally:
+        os.close(master)
+        os.close(slave)
