@@ -74,3 +74,5 @@ def record(
     click.echo(summary.report())
     for message in summary.messages:
         click.echo(f"board: {message}", err=True)
+    if summary.error is not None:
+        raise click.ClickException(summary.error)

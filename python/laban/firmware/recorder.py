@@ -68,6 +68,7 @@ class RecordSummary:
     seconds: float = 0.0  #: the samples' time span
     wall_s: float = 0.0
     messages: list[str] = field(default_factory=list)  #: WARN and ERR lines
+    error: str | None = None  #: why the recording ended early (the port went away)
 
     def report(self) -> str:
         rate = self.rows / self.seconds if self.seconds > 0 else 0.0
@@ -117,7 +118,14 @@ def open_port(
         try:
             if bridge is not None:
                 bridge.start()  # the board powers on now, as opening an Uno's port resets it
-            yield Port(port, handle, truth)
+            opened = Port(port, handle, truth)
+            if bridge is not None:
+                sim_bridge = bridge
+                opened.failure = lambda: (
+                    sim_bridge.error
+                    or (f"the simulated board stopped ({sim_bridge.board.ended})" if sim_bridge.board.ended else None)
+                )
+            yield opened
         finally:
             handle.close()
     finally:
@@ -151,6 +159,8 @@ class Port:
         self._pushback: list[Line] = []
         #: The last read timed out with nothing at all.
         self.idle = False
+        #: Why the other end is gone for good (the simulated board), or None.
+        self.failure: Callable[[], str | None] = lambda: None
 
     def send(self, text: str) -> None:
         self.handle.write(text.encode() + b"\n")
@@ -215,6 +225,7 @@ class _Setup:
     capability: Capability
     hello: Line
     calibration: Line | None
+    warnings: list[Line]
 
 
 def _start(port: Port, rate: float, out: float, banner_timeout: float) -> _Setup:
@@ -226,7 +237,7 @@ def _start(port: Port, rate: float, out: float, banner_timeout: float) -> _Setup
             f"(avrdude -p atmega328p -c arduino -P {port.name} -b 115200 -U flash:w:LabanFirmware.ino.hex, "
             "or laban flash)"
         ) from None
-    port.wait(lambda line: line.kind == "CAP", 10.0, "capability line (CAP) after the banner")
+    _, boot = port.wait(lambda line: line.kind == "CAP", 10.0, "capability line (CAP) after the banner")
 
     def answer(name: str) -> Callable[[Line], bool]:
         return lambda line: line.kind in ("OK", "ERR") and bool(line.fields) and line.fields[0] == name
@@ -238,14 +249,24 @@ def _start(port: Port, rate: float, out: float, banner_timeout: float) -> _Setup
             raise RecordError(f"the board refused {text}: {','.join(got.fields)}")
         return got, before
 
+    seen = list(boot)
     _, before = ask(command("CONF"), "conf")
+    seen += before
     calibration = next((line for line in reversed(before) if line.kind == "CAL"), None)
-    ask(command("RATE", f"{rate:g}"), "rate")
-    ask(command("OUT", f"{out:g}"), "out")
-    ask(command("MODE", "raw"), "mode")
-    cap, _ = port.wait(lambda line: line.kind == "CAP", 3.0, "capability line (CAP) of raw mode")
+    seen += ask(command("RATE", f"{rate:g}"), "rate")[1]
+    seen += ask(command("OUT", f"{out:g}"), "out")[1]
+    seen += ask(command("MODE", "raw"), "mode")[1]
+    cap, before = port.wait(lambda line: line.kind == "CAP", 3.0, "capability line (CAP) of raw mode")
+    seen += before
     capability = Capability.from_line(cap)
-    return _Setup(capability, hello, calibration)
+    warnings = {line.fields: line for line in seen if line.kind in ("WARN", "ERR")}  # once each
+    return _Setup(capability, hello, calibration, list(warnings.values()))
+
+
+def _message(line: Line) -> str:
+    """A WARN or ERR line for people: "warn eeprom: no calibration in EEPROM: ..."."""
+    code, *rest = line.fields or ("?",)
+    return f"{line.kind.lower()} {code}: {','.join(rest)}"
 
 
 class Recorder:
@@ -352,6 +373,7 @@ def record(
     output = Path(output)
     writer = Recorder(output, setup, port.truth is not None, meta)
     summary = RecordSummary(output)
+    summary.messages += [_message(line) for line in setup.warnings]
     base = (port.corrupt, port.sequence.lost, port.banners)
     pending: RawSample | None = None
     pending_att: Attitude | None = None
@@ -370,7 +392,14 @@ def record(
             if time.monotonic() > wall_limit:
                 summary.messages.append(f"stopped: no {duration:g} s of samples within the wall-clock limit")
                 break
-            lines = port.lines()
+            try:
+                lines = port.lines()
+            except (serial.SerialException, OSError) as error:
+                summary.error = f"lost {port.name} ({error}): the rows received so far are in {output}"
+                break
+            if port.idle and (failure := port.failure()):
+                summary.error = f"{failure}: the rows received so far are in {output}"
+                break
             batch: list[RawSample] = []
             atts: list[Attitude | None] = []
             for line in lines:
@@ -404,7 +433,7 @@ def record(
                         atts.append(pending_att)
                         pending = None
                 elif line.kind in ("WARN", "ERR"):
-                    summary.messages.append(line.text)
+                    summary.messages.append(_message(line))
             if port.idle and pending is not None:  # the port is quiet: no ATT is coming for it
                 batch.append(pending)
                 atts.append(pending_att)
