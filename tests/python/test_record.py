@@ -71,9 +71,9 @@ def test_a_sim_recording_holds_the_twins_counts_and_truth(tmp_path: Path) -> Non
     assert log.truth is not None and not np.isnan(log.truth).any()
     assert sim.log.truth is not None
     np.testing.assert_array_equal(log.truth.astype(np.float32), sim.log.truth[rows].astype(np.float32))
-    # The board's estimates: on the rows of its ATT lines (every 10th sample at 10 Hz).
+    # The board's estimates: on the rows of its ATT lines (every other sample).
     assert log.euler is not None
-    assert 0.08 < np.mean(~np.isnan(log.euler[:, 0])) < 0.12
+    assert 0.45 < np.mean(~np.isnan(log.euler[:, 0])) < 0.55
 
 
 def test_corrupt_lines_are_counted_and_not_written(tmp_path: Path) -> None:

@@ -18,8 +18,8 @@ from .common import friendly_errors, main
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path), help="Log file.")
 @click.option("--duration", default=30.0, show_default=True, type=click.FloatRange(min=0.1), help="Seconds of samples.")
 @click.option("--baud", default=115200, show_default=True, type=int, help="The port's baud rate.")
-@click.option("--rate", default=100.0, show_default=True, type=float, help="Fusion rate asked of the board, Hz.")
-@click.option("--out", "out_rate", default=10.0, show_default=True, type=float, help="ATT line rate, Hz.")
+@click.option("--rate", default=50.0, show_default=True, type=float, help="Fusion rate asked of the board, Hz.")
+@click.option("--out", "out_rate", default=25.0, show_default=True, type=float, help="ATT line rate, Hz.")
 @click.option("--setup", default="gy521+gy271", show_default=True, type=click.Choice(SETUPS), help="sim: the sensors.")
 @click.option(
     "--scenario", default="tour", show_default=True, type=click.Choice(list(SCENARIOS)), help="sim: the motion."

@@ -41,12 +41,13 @@ __all__ = ["RecordError", "RecordSummary", "Recorder", "open_port", "record"]
 
 #: Seconds to wait for the banner after opening the port.
 BANNER_TIMEOUT = 5.0
-#: Raw mode at 115200 baud: a RAW line per sample (about 75 characters) at 100 Hz and
-#: ATT at 10 Hz use about 70 % of the port. With ATT at 50 Hz (docs/benchmarks.md's
-#: throughput table: raw mode does not keep up at 200 Hz) the simulated board skipped
-#: a RAW line ("late") every second or so; at 10 Hz none in 8 s runs.
-DEFAULT_RATE = 100.0
-DEFAULT_OUT = 10.0
+#: Raw mode at 115200 baud: a RAW line (about 75 characters) per sample at 50 Hz and ATT
+#: at 25 Hz, about 40 % of the port, lose nothing. At 100 Hz (65 % of the port) the
+#: simulated board skipped a RAW line every few seconds (STAT's `late`: a line starts
+#: only with 40 bytes free in the Uno's 64-byte transmit buffer); docs/benchmarks.md's
+#: throughput table has raw mode at 200 Hz far from sustained.
+DEFAULT_RATE = 50.0
+DEFAULT_OUT = 25.0
 
 TruthSource = Callable[[list[RawSample]], NDArray[np.float64]]
 
