@@ -81,13 +81,16 @@ def test_corrupt_lines_are_counted_and_not_written(tmp_path: Path) -> None:
     count = 0
 
     def flip(line: bytes) -> bytes:
+        """Every 25th RAW line a bit flipped, every 40th cut short (its end kept)."""
         nonlocal count
         if not line.startswith(b"$LBRAW,"):
             return line
         count += 1
-        if count % 25:
+        if count % 25 and count % 40:
             return line
         mangled.append(int(line.split(b",")[2]))
+        if count % 25:
+            return line[:30] + b"\r\n"
         return line[:8] + bytes([line[8] ^ 0x01]) + line[9:]
 
     path = tmp_path / "corrupt.csv"
