@@ -22,7 +22,7 @@ from click.testing import CliRunner
 from firmware_sim import FIRMWARE, ROOT, require_built
 from laban import mpu6050, twin
 from laban.cli import main
-from laban.firmware.recorder import DEFAULT_RATE, RecordError, open_port, record
+from laban.firmware.recorder import DEFAULT_RATE, Port, RecordError, RecordSummary, open_port, record
 from laban.logfile import LogWarning, read_log
 
 SECONDS = 3.0
@@ -136,6 +136,31 @@ def test_a_killed_recording_keeps_every_row_so_far(tmp_path: Path) -> None:
     header = path.read_bytes().split(b"\nt,", 1)[0].count(b"\n") + 1
     assert len(log) >= seen - header - 1
     assert "corrupt_lines" not in log.meta  # the final counts never came
+    np.testing.assert_array_equal(np.diff(log.extra["sample"]), 1)
+
+
+def test_a_board_reset_ends_the_recording_with_its_rows(tmp_path: Path) -> None:
+    path = tmp_path / "reset.csv"
+    rows = 0
+
+    def progress(summary: RecordSummary) -> None:
+        nonlocal rows
+        if rows < 50 <= summary.rows:
+            port.bridge.reset()
+        rows = summary.rows
+
+    def go() -> RecordSummary:
+        nonlocal port
+        with open_port("sim", duration=SECONDS, seed=3, firmware=FIRMWARE) as port:
+            return record(port, path, SECONDS, progress=progress)
+
+    port: Port
+    summary = _quiet(go)
+    assert summary.error is not None and "the board reset (external) during the recording" in summary.error
+    assert summary.resets == 1
+    log = read_log(path)
+    assert 50 <= len(log) < SECONDS * DEFAULT_RATE
+    assert log.meta["board_resets"] == 1
     np.testing.assert_array_equal(np.diff(log.extra["sample"]), 1)
 
 

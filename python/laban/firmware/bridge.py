@@ -117,6 +117,7 @@ class SimBridge:
         os.set_blocking(self._master, False)
         self.path = os.ttyname(self._slave)
         self._stop = threading.Event()
+        self._reset = threading.Event()
         self._thread: threading.Thread | None = None
         #: Why the pump ended (an exception's text), or None.
         self.error: str | None = None
@@ -126,6 +127,10 @@ class SimBridge:
         self.board.start()
         self._thread = threading.Thread(target=self._pump, name="laban-sim-bridge", daemon=True)
         self._thread.start()
+
+    def reset(self) -> None:
+        """Presses the board's reset button (in the pump's thread, at its next step)."""
+        self._reset.set()
 
     def close(self) -> None:
         self._stop.set()
@@ -145,6 +150,9 @@ class SimBridge:
     def _pump(self) -> None:
         try:
             while not self._stop.is_set():
+                if self._reset.is_set():
+                    self._reset.clear()
+                    self.board.reset()
                 readable, _, _ = select.select([self._master], [], [], 0)
                 if readable:
                     try:

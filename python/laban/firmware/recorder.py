@@ -120,6 +120,7 @@ def open_port(
             if bridge is not None:
                 bridge.start()  # the board powers on now, as opening an Uno's port resets it
             opened = Port(port, handle, truth)
+            opened.bridge = bridge
             if bridge is not None:
                 sim_bridge = bridge
                 opened.failure = lambda: (
@@ -160,6 +161,8 @@ class Port:
         self._pushback: list[Line] = []
         #: The last read timed out with nothing at all.
         self.idle = False
+        #: The simulated board's bridge (port "sim"), for tests.
+        self.bridge: Any = None
         #: Why the other end is gone for good (the simulated board), or None.
         self.failure: Callable[[], str | None] = lambda: None
 
@@ -435,6 +438,13 @@ def record(
                         pending = None
                 elif line.kind in ("WARN", "ERR"):
                     summary.messages.append(_message(line))
+                elif line.kind == "HELLO":  # its sample index starts again: the log ends here
+                    summary.error = (
+                        f"the board reset ({line.fields[2] if len(line.fields) > 2 else 'unknown'}) during the "
+                        f"recording: stopped, the rows received so far are in {output}"
+                    )
+                    done = True
+                    break
             if port.idle and pending is not None:  # the port is quiet: no ATT is coming for it
                 batch.append(pending)
                 atts.append(pending_att)
