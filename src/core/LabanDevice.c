@@ -146,7 +146,7 @@ void LabanDeviceCalibrationLine(LabanDevice *const device) {
 /* --- boot ------------------------------------------------------------------------- */
 
 void LabanDeviceBusMessage(LabanDevice *const device, const LabanLineType type) {
-    LABAN_DEVICE_PRINT(device, type,
+    LABAN_DEVICE_SAY(device, type,
                        device->setup.lastResult == LABAN_I2C_TIMEOUT
                            ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; check for a short and "
                                         "the pull-ups; power-cycle the sensors")
@@ -156,7 +156,7 @@ void LabanDeviceBusMessage(LabanDevice *const device, const LabanLineType type) 
 static void ImuFailed(LabanDevice *const device, const LabanSensorsStatus status) {
     const LabanSensorSetup *const setup = &device->setup;
     if (status == LABAN_SENSORS_MISSING) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
                            LABAN_TEXT("nompu,MPU6050 not answering at 0x68 or 0x69: check SDA=A4 SCL=A5 VCC GND "
                                       "(AD0 low for 0x68); trying again every 2 s"));
     } else if (status == LABAN_SENSORS_UNSUPPORTED) {
@@ -190,7 +190,7 @@ static void StartMagnetometer(LabanDevice *const device) {
         status = LabanSensorsReadMagnetometer(&io->i2c, setup, device->magCounts, &fresh, &device->magValid);
         if (status == LABAN_SENSORS_OK && !fresh) {
             setup->magChip = LABAN_MAG_HMC5883L_NO_RDY;
-            LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+            LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
                                LABAN_TEXT("mag,HMC5883L look-alike at 0x1E never sets its data-ready bit (a DA5883?): "
                                           "read on a 75 Hz timer instead"));
         }
@@ -199,7 +199,7 @@ static void StartMagnetometer(LabanDevice *const device) {
         return;
     }
     if (setup->lookAlike == LABAN_LOOKALIKE_QMC5883P) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+        LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
                            LABAN_TEXT("mag,QMC5883P at 0x2C uses another register map that Laban does not drive: "
                                       "roll and pitch only"));
     } else if (setup->lookAlike == LABAN_LOOKALIKE_UNKNOWN_1E) {
@@ -208,7 +208,7 @@ static void StartMagnetometer(LabanDevice *const device) {
                                       "pitch only"),
                            (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
     } else if (status == LABAN_SENSORS_MISSING) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+        LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
                            LABAN_TEXT("nomag,no magnetometer at 0x1E (HMC5883L) or 0x0D (QMC5883L) nor behind the "
                                       "MPU6050 (GY-87): roll and pitch only; check its SDA SCL and VCC"));
     } else {
@@ -255,14 +255,14 @@ static void LoadCalibration(LabanDevice *const device) {
     device->storeStatus = LabanCalStoreLoad(&device->store, &device->calibration).status;
     switch (device->storeStatus) {
     case LABAN_CALSTORE_LOADED:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("eeprom,calibration loaded from EEPROM"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_INFO, LABAN_TEXT("eeprom,calibration loaded from EEPROM"));
         break;
     case LABAN_CALSTORE_EMPTY:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+        LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
                            LABAN_TEXT("eeprom,no calibration in EEPROM: uncalibrated (upload one: laban calibrate)"));
         break;
     default:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
+        LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
                            LABAN_TEXT("eeprom,calibration in EEPROM damaged or of another version: uncalibrated; "
                                       "upload it again"));
         break;

@@ -21,7 +21,7 @@
 typedef enum { SAVED_CALIBRATION = 0, SAVED_DECLINATION, SAVED_ERASE } Saved;
 
 static void Busy(LabanDevice *const device) {
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("busy,still writing the EEPROM: send it again in a second"));
+    LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("busy,still writing the EEPROM: send it again in a second"));
 }
 
 static void StartSave(LabanDevice *const device, const Saved saved) {
@@ -38,7 +38,7 @@ void LabanDeviceServeSave(LabanDevice *const device) {
     device->saving = false;
     if (device->savedCommand == SAVED_ERASE) {
         device->storeStatus = LABAN_CALSTORE_EMPTY;
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("uncal"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_OK, LABAN_TEXT("uncal"));
         return;
     }
     device->storeStatus = LABAN_CALSTORE_LOADED;
@@ -66,7 +66,7 @@ static bool Argument(LabanDevice *const device, const LabanCommand *const comman
 static void CommandMode(LabanDevice *const device, const LabanCommand *const command) {
     const LabanMode mode = LabanCommandMode(command->argument, command->argumentLength);
     if (mode == LABAN_MODE_COUNT) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("range,MODE must be att raw plot motioncal or quiet"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("range,MODE must be att raw plot motioncal or quiet"));
         return;
     }
     device->mode = mode;
@@ -84,7 +84,7 @@ static void CommandMode(LabanDevice *const device, const LabanCommand *const com
 static void CommandRate(LabanDevice *const device, const LabanCommand *const command) {
     float rate = 0.0f;
     if (!device->imuReady) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("nompu,no MPU6050: the rate cannot be set"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("nompu,no MPU6050: the rate cannot be set"));
         return;
     }
     if (!Argument(device, command, RATE_MIN, RATE_MAX, &rate)) {
@@ -137,7 +137,7 @@ static void CommandHelp(LabanDevice *const device) {
     for (uint8_t index = 0; index < 7; index++) {
         LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index));
     }
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("help"));
+    LABAN_DEVICE_SAY(device, LABAN_LINE_OK, LABAN_TEXT("help"));
 }
 
 static void Execute(LabanDevice *const device, const LabanCommand *const command) {
@@ -163,7 +163,7 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
     case LABAN_COMMAND_CONF:
         LabanDeviceCapabilityLine(device);
         LabanDeviceCalibrationLine(device);
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("conf"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_OK, LABAN_TEXT("conf"));
         break;
     case LABAN_COMMAND_UNCAL:
         LabanCalibrationSetDefaults(&device->calibration);
@@ -176,10 +176,10 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
         CommandHelp(device);
         break;
     case LABAN_COMMAND_BAD_CHECKSUM:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,command checksum does not match: ignored"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,command checksum does not match: ignored"));
         break;
     default:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: LBHELP lists them"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: LBHELP lists them"));
         break;
     }
 }
@@ -265,7 +265,7 @@ void LabanDeviceCollectInput(LabanDevice *const device) {
         if (input == LABAN_COMMAND_LINE) {
             device->lineReady = true; /* carried out by LabanDeviceServeInput */
         } else if (input == LABAN_COMMAND_TOO_LONG) {
-            LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,command longer than 63 characters: ignored"));
+            LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,command longer than 63 characters: ignored"));
             LabanCommandReaderClear(&device->input.command);
         } else if (input == LABAN_COMMAND_CALIBRATION) {
             BeginCalibration(device);

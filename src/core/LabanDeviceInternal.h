@@ -16,6 +16,9 @@ extern "C" {
 /** A whole line (LabanLinePrint on the device's line). */
 #define LABAN_DEVICE_PRINT(device, type, ...) LabanLinePrint(&(device)->line, (type), __VA_ARGS__)
 
+/** A whole line of fixed text (LabanLinePrintText on the device's line: no directives). */
+#define LABAN_DEVICE_SAY(device, type, textFlash) LabanLinePrintText(&(device)->line, (type), (textFlash))
+
 /** Fusion rate from the MPU6050 settings, Hz. */
 float LabanDeviceSampleRate(const LabanDevice *device);
 

@@ -156,6 +156,15 @@ void LabanLineAppend(LabanLine *const line, const char *const formatFlash, ...) 
     va_end(arguments);
 }
 
+void LabanLinePrintText(LabanLine *const line, const LabanLineType type, const char *const textFlash) {
+    LabanLineBegin(line, type);
+    if (type != LABAN_LINE_PLAIN) {
+        Put(line, ',');
+    }
+    LabanLinePutFlash(line, textFlash);
+    LabanLineEnd(line);
+}
+
 void LabanLinePrint(LabanLine *const line, const LabanLineType type, const char *const formatFlash, ...) {
     LabanLineBegin(line, type);
     if (type != LABAN_LINE_PLAIN) {

@@ -95,6 +95,12 @@ void LabanLineAppend(LabanLine *line, const char *formatFlash, ...);
  */
 void LabanLinePrint(LabanLine *line, LabanLineType type, const char *formatFlash, ...);
 
+/**
+ * A whole line of fixed text (flash, no directives: a `%` is written as it is), as
+ * LabanLinePrint writes it: no argument list, so a call costs a third of the code.
+ */
+void LabanLinePrintText(LabanLine *line, LabanLineType type, const char *textFlash);
+
 #ifdef __cplusplus
 }
 #endif
