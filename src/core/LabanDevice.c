@@ -302,12 +302,11 @@ void LabanDeviceBegin(LabanDevice *const device, const LabanDeviceIo *const io,
 
 static void ScaleCounts(const int16_t *counts, float scale, float *out);
 
-/** The last magnetometer reading in the body frame, µT, uncalibrated. */
-static LabanVector3 FieldInBody(const LabanDevice *const device) {
-    LabanVector3 chip;
-    ScaleCounts(device->magCounts, device->magScale, &chip.x);
-    LabanAxisMapToBodyMany(&device->settings.magAxes, &chip.x, 1, &chip.x);
-    return chip;
+/** The last magnetometer reading in the body frame, µT, uncalibrated, into field[3]
+ *  (by pointer: a LabanVector3 returned costs its copy on the AVR). */
+static void FieldInBody(const LabanDevice *const device, float *const field) {
+    ScaleCounts(device->magCounts, device->magScale, field);
+    LabanAxisMapToBodyMany(&device->settings.magAxes, field, 1, field);
 }
 
 /** Whether a streamed line fits in the transmit buffer now; counts it late otherwise. */
@@ -360,7 +359,8 @@ LABAN_NOINLINE static void AttitudeLine(LabanDevice *const device) {
 
 /** PJRC MotionCal's `Raw:` line: 8192 per g, 16 per °/s, 10 per µT, uncalibrated, body frame. */
 LABAN_NOINLINE static void MotionCalLine(LabanDevice *const device, const LabanMpu6050Raw *const raw) {
-    const LabanVector3 field = FieldInBody(device); /* zero without a magnetometer (scale 0) */
+    float field[3];
+    FieldInBody(device, field); /* zero without a magnetometer (scale 0) */
     const float scales[2] = {8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale,
                              16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale};
     const int16_t *const counts[2] = {raw->accel, raw->gyro};
@@ -369,7 +369,7 @@ LABAN_NOINLINE static void MotionCalLine(LabanDevice *const device, const LabanM
     LabanLineAppend(line, LABAN_TEXT("Raw:"));
     for (uint8_t index = 0; index < 9; index++) {
         const float value = index < 6 ? (float)counts[index / 3][index % 3] * scales[index / 3]
-                                      : (&field.x)[index - 6] * 10.0f;
+                                      : field[index - 6] * 10.0f;
         LabanLineAppend(line, index == 0 ? LABAN_TEXT("%.0f") : LABAN_TEXT(",%.0f"), (double)value);
     }
     LabanLineEnd(line);
@@ -393,11 +393,12 @@ static void ProcessSample(LabanDevice *const device, const uint8_t *const packet
     ScaleCounts(raw.accel, device->accelScale, &readings[1].x);
     LabanCalibrationApplyMany(&calibration->accelerometer, &readings[1].x, 1, &readings[1].x);
     const bool withField = device->magFresh;
-    readings[2] = LabanVector3Make(NAN, NAN, NAN);
     if (withField && device->magValid) {
-        readings[2] = FieldInBody(device);
+        FieldInBody(device, &readings[2].x);
         LabanCalibrationApplyMany(&calibration->magnetometer, &readings[2].x, 1, &readings[2].x);
         device->counters.magUsed++;
+    } else {
+        readings[2].x = readings[2].y = readings[2].z = NAN;
     }
     device->magFresh = false;
     LabanFilterUpdate(&device->filter, &readings[0], &readings[1], &readings[2], device->dt);
