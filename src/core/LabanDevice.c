@@ -58,8 +58,8 @@ void LabanDeviceSetOutputRate(LabanDevice *const device, const uint16_t rate) {
 }
 
 void LabanDeviceComputeScales(LabanDevice *const device) {
-    device->accelScale = LABAN_STANDARD_GRAVITY / LabanMpu6050AccelSensitivity(device->settings.imu.accelRange);
-    device->gyroScale = LABAN_RADIANS_PER_DEGREE / LabanMpu6050GyroSensitivity(device->settings.imu.gyroRange);
+    device->accelScale = LabanMpu6050AccelScale(device->settings.imu.accelRange);
+    device->gyroScale = LabanMpu6050GyroScale(device->settings.imu.gyroRange);
     device->magScale = LabanSensorsMagnetometerScale(&device->setup, &device->settings.hmc, &device->settings.qmc);
     device->dt = 1.0f / LabanDeviceSampleRate(device);
 }

@@ -100,6 +100,18 @@ float LabanMpu6050AccelSensitivity(const LabanMpu6050AccelRange range) {
     return LABAN_FLASH_FLOAT(&table[(unsigned)range & 0x03u]);
 }
 
+float LabanMpu6050GyroScale(const LabanMpu6050GyroRange range) {
+    static const float table[4] LABAN_FLASH = {LABAN_RADIANS_PER_DEGREE / 131.0f, LABAN_RADIANS_PER_DEGREE / 65.5f,
+                                               LABAN_RADIANS_PER_DEGREE / 32.8f, LABAN_RADIANS_PER_DEGREE / 16.4f};
+    return LABAN_FLASH_FLOAT(&table[(unsigned)range & 0x03u]);
+}
+
+float LabanMpu6050AccelScale(const LabanMpu6050AccelRange range) {
+    static const float table[4] LABAN_FLASH = {LABAN_STANDARD_GRAVITY / 16384.0f, LABAN_STANDARD_GRAVITY / 8192.0f,
+                                               LABAN_STANDARD_GRAVITY / 4096.0f, LABAN_STANDARD_GRAVITY / 2048.0f};
+    return LABAN_FLASH_FLOAT(&table[(unsigned)range & 0x03u]);
+}
+
 float LabanMpu6050Temperature(const int16_t raw) {
     return (float)raw / 340.0f + 36.53f;
 }

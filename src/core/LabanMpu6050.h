@@ -200,6 +200,14 @@ float LabanMpu6050GyroSensitivity(LabanMpu6050GyroRange range);
 /** Accelerometer sensitivity in LSB/g (16384, 8192, 4096, 2048). */
 float LabanMpu6050AccelSensitivity(LabanMpu6050AccelRange range);
 
+/** Gyroscope rad/s per count: LABAN_RADIANS_PER_DEGREE / LabanMpu6050GyroSensitivity,
+ *  the same float, from a table (no division on the AVR). */
+float LabanMpu6050GyroScale(LabanMpu6050GyroRange range);
+
+/** Accelerometer m/s² per count: LABAN_STANDARD_GRAVITY / LabanMpu6050AccelSensitivity,
+ *  the same float, from a table. */
+float LabanMpu6050AccelScale(LabanMpu6050AccelRange range);
+
 /** Saturation flags in LabanMpu6050Sample.saturated: a raw value at -32768 or +32767. */
 #define LABAN_MPU6050_SATURATED_ACCEL_X 0x01
 #define LABAN_MPU6050_SATURATED_ACCEL_Y 0x02

@@ -32,6 +32,9 @@ static void TestEveryAccelRange(void) {
     const float lsbPerG[4] = {16384.0f, 8192.0f, 4096.0f, 2048.0f};
     for (int range = 0; range < 4; range++) {
         CHECK_NEAR(LabanMpu6050AccelSensitivity((LabanMpu6050AccelRange)range), lsbPerG[range], 0.0);
+        /* the table of scales: the very float the division gives */
+        const float accelScale = LABAN_STANDARD_GRAVITY / LabanMpu6050AccelSensitivity((LabanMpu6050AccelRange)range);
+        CHECK(LabanMpu6050AccelScale((LabanMpu6050AccelRange)range) == accelScale);
         /* +1 g on X, -0.5 g on Y, +0.25 g on Z */
         const int16_t accel[3] = {(int16_t)lsbPerG[range], (int16_t)(-lsbPerG[range] / 2),
                                   (int16_t)(lsbPerG[range] / 4)};
@@ -57,6 +60,8 @@ static void TestEveryGyroRange(void) {
     const double radiansPerDegree = 3.14159265358979323846 / 180.0;
     for (int range = 0; range < 4; range++) {
         CHECK_NEAR(LabanMpu6050GyroSensitivity((LabanMpu6050GyroRange)range), lsbPerDps[range], 1e-6);
+        const float gyroScale = LABAN_RADIANS_PER_DEGREE / LabanMpu6050GyroSensitivity((LabanMpu6050GyroRange)range);
+        CHECK(LabanMpu6050GyroScale((LabanMpu6050GyroRange)range) == gyroScale);
         const int16_t accel[3] = {0, 0, 0};
         const int16_t gyro[3] = {1000, -1000, -32000};
         uint8_t burst[14];
