@@ -359,18 +359,18 @@ LABAN_NOINLINE static void AttitudeLine(LabanDevice *const device) {
 
 /** PJRC MotionCal's `Raw:` line: 8192 per g, 16 per °/s, 10 per µT, uncalibrated, body frame. */
 LABAN_NOINLINE static void MotionCalLine(LabanDevice *const device, const LabanMpu6050Raw *const raw) {
-    float field[3];
-    FieldInBody(device, field); /* zero without a magnetometer (scale 0) */
-    const float scales[2] = {8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale,
-                             16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale};
-    const int16_t *const counts[2] = {raw->accel, raw->gyro};
+    float values[9];
+    ScaleCounts(raw->accel, 8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale, &values[0]);
+    ScaleCounts(raw->gyro, 16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale, &values[3]);
+    FieldInBody(device, &values[6]); /* zero without a magnetometer (scale 0) */
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_PLAIN);
-    LabanLineAppend(line, LABAN_TEXT("Raw:"));
+    LabanLinePutFlash(line, LABAN_TEXT("Raw:"));
     for (uint8_t index = 0; index < 9; index++) {
-        const float value = index < 6 ? (float)counts[index / 3][index % 3] * scales[index / 3]
-                                      : field[index - 6] * 10.0f;
-        LabanLineAppend(line, index == 0 ? LABAN_TEXT("%.0f") : LABAN_TEXT(",%.0f"), (double)value);
+        if (index > 0) {
+            LabanLineField(line);
+        }
+        LabanLinePutFixed(line, index < 6 ? values[index] : values[index] * 10.0f, 0);
     }
     LabanLineEnd(line);
 }
