@@ -339,21 +339,35 @@ LABAN_NOINLINE static void RawLine(LabanDevice *const device, const LabanMpu6050
 
 LABAN_NOINLINE static void AttitudeLine(LabanDevice *const device) {
     const LabanEuler euler = LabanQuaternionToEuler(LabanFilterGetQuaternion(&device->filter));
+    const float angles[3] = {euler.roll, euler.pitch, euler.heading};
     const bool hasMag = device->setup.magChip != LABAN_MAG_NONE;
-    if (device->mode == LABAN_MODE_PLOT) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_PLAIN,
-                           hasMag ? LABAN_TEXT("roll:%.2f,pitch:%.2f,heading:%.2f") : LABAN_TEXT("roll:%.2f,pitch:%.2f"),
-                           (double)euler.roll, (double)euler.pitch, (double)euler.heading);
-        return;
-    }
-    const unsigned flags = LabanFilterGetStatus(&device->filter, BIAS_SETTLED_DPS);
+    /* The plotter's `roll:R,pitch:P[,heading:H]`, or `$LBATT,seq,sample,R,P,[H],flags`:
+     * one piece at a time, no argument list. */
+    const bool plot = device->mode == LABAN_MODE_PLOT;
     LabanLine *const line = &device->line;
-    LabanLineBegin(line, LABAN_LINE_ATT);
-    LabanLineAppend(line, LABAN_TEXT(",%U,%.2f,%.2f,"), device->sample, (double)euler.roll, (double)euler.pitch);
-    if (hasMag) {
-        LabanLineAppend(line, LABAN_TEXT("%.2f"), (double)euler.heading);
+    LabanLineBegin(line, plot ? LABAN_LINE_PLAIN : LABAN_LINE_ATT);
+    if (!plot) {
+        LabanLineField(line);
+        LabanLinePutUnsigned(line, device->sample);
     }
-    LabanLineAppend(line, LABAN_TEXT(",%u"), flags);
+    for (uint8_t index = 0; index < 3; index++) {
+        const bool shown = index < 2 || hasMag;
+        if (plot) {
+            if (!shown) {
+                break;
+            }
+            LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT("roll:\0,pitch:\0,heading:"), index));
+        } else {
+            LabanLineField(line);
+        }
+        if (shown) {
+            LabanLinePutFixed(line, angles[index], 2);
+        }
+    }
+    if (!plot) {
+        LabanLineField(line);
+        LabanLinePutUnsigned(line, LabanFilterGetStatus(&device->filter, BIAS_SETTLED_DPS));
+    }
     LabanLineEnd(line);
 }
 
