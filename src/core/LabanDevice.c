@@ -64,6 +64,12 @@ void LabanDeviceComputeScales(LabanDevice *const device) {
     device->dt = 1.0f / LabanDeviceSampleRate(device);
 }
 
+LABAN_NOINLINE void LabanDevicePrintUnsigned(LabanDevice *const device, const LabanLineType type,
+                                            const char *const formatFlash, const unsigned first, const unsigned second,
+                                            const unsigned third) {
+    LABAN_DEVICE_PRINT(device, type, formatFlash, first, second, third);
+}
+
 /* --- estimator -------------------------------------------------------------------- */
 
 /** The estimator's settings: the defaults (from flash) with the calibration's declination. */
@@ -147,29 +153,29 @@ void LabanDeviceCalibrationLine(LabanDevice *const device) {
 
 void LabanDeviceBusMessage(LabanDevice *const device, const LabanLineType type) {
     LABAN_DEVICE_SAY(device, type,
-                       device->setup.lastResult == LABAN_I2C_TIMEOUT
-                           ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; check for a short and "
-                                        "the pull-ups; power-cycle the sensors")
-                           : LABAN_TEXT("bus,I2C transfer failed: check the wires and the pull-ups"));
+                     device->setup.lastResult == LABAN_I2C_TIMEOUT
+                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; check for a short and "
+                                      "the pull-ups; power-cycle the sensors")
+                         : LABAN_TEXT("bus,I2C transfer failed: check the wires and the pull-ups"));
 }
 
 static void ImuFailed(LabanDevice *const device, const LabanSensorsStatus status) {
     const LabanSensorSetup *const setup = &device->setup;
     if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
-                           LABAN_TEXT("nompu,MPU6050 not answering at 0x68 or 0x69: check SDA=A4 SCL=A5 VCC GND "
-                                      "(AD0 low for 0x68); trying again every 2 s"));
+                         LABAN_TEXT("nompu,MPU6050 not answering at 0x68 or 0x69: check SDA=A4 SCL=A5 VCC GND "
+                                    "(AD0 low for 0x68); trying again every 2 s"));
     } else if (status == LABAN_SENSORS_UNSUPPORTED) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
-                           LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X: not an MPU6050 register map "
-                                      "(fit an MPU6050 GY-521); trying again every 2 s"),
-                           (unsigned)setup->imuAddress, (unsigned)setup->whoAmI);
+        LabanDevicePrintUnsigned(device, LABAN_LINE_ERR,
+                                 LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X: not an MPU6050 register map "
+                                            "(fit an MPU6050 GY-521); trying again every 2 s"),
+                                 (unsigned)setup->imuAddress, (unsigned)setup->whoAmI, 0);
     } else if (status == LABAN_SENSORS_VERIFY) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
-                           LABAN_TEXT("verify,MPU6050 register 0x%X reads 0x%X after writing 0x%X: check the "
-                                      "wiring and power; trying again every 2 s"),
-                           (unsigned)setup->verifyRegister, (unsigned)setup->verifyRead,
-                           (unsigned)setup->verifyWritten);
+        LabanDevicePrintUnsigned(device, LABAN_LINE_ERR,
+                                 LABAN_TEXT("verify,MPU6050 register 0x%X reads 0x%X after writing 0x%X: check the "
+                                            "wiring and power; trying again every 2 s"),
+                                 (unsigned)setup->verifyRegister, (unsigned)setup->verifyRead,
+                                 (unsigned)setup->verifyWritten);
     } else {
         LabanDeviceBusMessage(device, LABAN_LINE_ERR);
     }
@@ -191,8 +197,8 @@ static void StartMagnetometer(LabanDevice *const device) {
         if (status == LABAN_SENSORS_OK && !fresh) {
             setup->magChip = LABAN_MAG_HMC5883L_NO_RDY;
             LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                               LABAN_TEXT("mag,HMC5883L look-alike at 0x1E never sets its data-ready bit (a DA5883?): "
-                                          "read on a 75 Hz timer instead"));
+                             LABAN_TEXT("mag,HMC5883L look-alike at 0x1E never sets its data-ready bit (a DA5883?): "
+                                        "read on a 75 Hz timer instead"));
         }
     }
     if (status == LABAN_SENSORS_OK) {
@@ -200,17 +206,17 @@ static void StartMagnetometer(LabanDevice *const device) {
     }
     if (setup->lookAlike == LABAN_LOOKALIKE_QMC5883P) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("mag,QMC5883P at 0x2C uses another register map that Laban does not drive: "
-                                      "roll and pitch only"));
+                         LABAN_TEXT("mag,QMC5883P at 0x2C uses another register map that Laban does not drive: "
+                                    "roll and pitch only"));
     } else if (setup->lookAlike == LABAN_LOOKALIKE_UNKNOWN_1E) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("badid,chip at 0x1E reads ID 0x%X%X%X not H43 (not an HMC5883L): roll and "
-                                      "pitch only"),
-                           (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
+        LabanDevicePrintUnsigned(device, LABAN_LINE_WARN,
+                                 LABAN_TEXT("badid,chip at 0x1E reads ID 0x%X%X%X not H43 (not an HMC5883L): roll and "
+                                            "pitch only"),
+                                 (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
     } else if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("nomag,no magnetometer at 0x1E (HMC5883L) or 0x0D (QMC5883L) nor behind the "
-                                      "MPU6050 (GY-87): roll and pitch only; check its SDA SCL and VCC"));
+                         LABAN_TEXT("nomag,no magnetometer at 0x1E (HMC5883L) or 0x0D (QMC5883L) nor behind the "
+                                    "MPU6050 (GY-87): roll and pitch only; check its SDA SCL and VCC"));
     } else {
         LabanDeviceBusMessage(device, LABAN_LINE_WARN);
     }
@@ -233,10 +239,10 @@ static bool StartSensors(LabanDevice *const device) {
         return false;
     }
     if (LabanMpu6050GetSupport(setup->imuChip) != LABAN_MPU6050_SUPPORT_FULL) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X (not an MPU6050 but the same "
-                                      "registers): used as an MPU6050"),
-                           (unsigned)setup->imuAddress, (unsigned)setup->whoAmI);
+        LabanDevicePrintUnsigned(device, LABAN_LINE_WARN,
+                                 LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X (not an MPU6050 but the same "
+                                            "registers): used as an MPU6050"),
+                                 (unsigned)setup->imuAddress, (unsigned)setup->whoAmI, 0);
     }
     StartMagnetometer(device);
     LabanDeviceComputeScales(device);
@@ -259,12 +265,12 @@ static void LoadCalibration(LabanDevice *const device) {
         break;
     case LABAN_CALSTORE_EMPTY:
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("eeprom,no calibration in EEPROM: uncalibrated (upload one: laban calibrate)"));
+                         LABAN_TEXT("eeprom,no calibration in EEPROM: uncalibrated (upload one: laban calibrate)"));
         break;
     default:
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("eeprom,calibration in EEPROM damaged or of another version: uncalibrated; "
-                                      "upload it again"));
+                         LABAN_TEXT("eeprom,calibration in EEPROM damaged or of another version: uncalibrated; "
+                                    "upload it again"));
         break;
     }
 }

@@ -46,8 +46,9 @@ void LabanDeviceServeSave(LabanDevice *const device) {
         LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("decl,%.2f"), (double)device->calibration.declinationDeg);
     } else {
         const uint16_t fingerprint = LabanCalStoreFingerprint(&device->calibration);
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("cal,%u,crc=%X%X"), (unsigned)device->calibration.flags,
-                           (unsigned)(fingerprint >> 8), (unsigned)(fingerprint & 0xFFu));
+        LabanDevicePrintUnsigned(device, LABAN_LINE_OK, LABAN_TEXT("cal,%u,crc=%X%X"),
+                                 (unsigned)device->calibration.flags,
+                                 (unsigned)(fingerprint >> 8), (unsigned)(fingerprint & 0xFFu));
     }
 }
 
@@ -208,7 +209,7 @@ static void CalibrationCharacter(LabanDevice *const device, const char character
         const uint16_t taken = LabanCalTextGetTaken(parser);
         if ((uint16_t)(taken - device->acked) >= ACK_CHARACTERS) {
             device->acked = taken;
-            LABAN_DEVICE_PRINT(device, LABAN_LINE_ACK, LABAN_TEXT("%u"), taken);
+            LabanDevicePrintUnsigned(device, LABAN_LINE_ACK, LABAN_TEXT("%u"), taken, 0, 0);
         }
         return;
     }

@@ -19,6 +19,11 @@ extern "C" {
 /** A whole line of fixed text (LabanLinePrintText on the device's line: no directives). */
 #define LABAN_DEVICE_SAY(device, type, textFlash) LabanLinePrintText(&(device)->line, (type), (textFlash))
 
+/** A whole line whose format takes up to three `unsigned` (%u, %X; those it does not
+ *  take are ignored): the arguments in registers, the argument list built once here. */
+void LabanDevicePrintUnsigned(LabanDevice *device, LabanLineType type, const char *formatFlash, unsigned first,
+                              unsigned second, unsigned third);
+
 /** Fusion rate from the MPU6050 settings, Hz. */
 float LabanDeviceSampleRate(const LabanDevice *device);
 
