@@ -70,6 +70,17 @@ LABAN_NOINLINE void LabanDevicePrintUnsigned(LabanDevice *const device, const La
     LABAN_DEVICE_PRINT(device, type, formatFlash, first, second, third);
 }
 
+LABAN_NOINLINE void LabanDevicePrintText(LabanDevice *const device, const LabanLineType type,
+                                        const char *const formatFlash, const char *const textFlash,
+                                        const unsigned number) {
+    LABAN_DEVICE_PRINT(device, type, formatFlash, textFlash, number);
+}
+
+LABAN_NOINLINE void LabanDevicePrintFloat(LabanDevice *const device, const LabanLineType type,
+                                         const char *const formatFlash, const float value) {
+    LABAN_DEVICE_PRINT(device, type, formatFlash, (double)value);
+}
+
 /* --- estimator -------------------------------------------------------------------- */
 
 /** The estimator's settings: the defaults (from flash) with the calibration's declination. */

@@ -43,7 +43,7 @@ void LabanDeviceServeSave(LabanDevice *const device) {
     }
     device->storeStatus = LABAN_CALSTORE_LOADED;
     if (device->savedCommand == SAVED_DECLINATION) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("decl,%.2f"), (double)device->calibration.declinationDeg);
+        LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("decl,%.2f"), device->calibration.declinationDeg);
     } else {
         const uint16_t fingerprint = LabanCalStoreFingerprint(&device->calibration);
         LabanDevicePrintUnsigned(device, LABAN_LINE_OK, LABAN_TEXT("cal,%u,crc=%X%X"),
@@ -79,7 +79,7 @@ static void CommandMode(LabanDevice *const device, const LabanCommand *const com
         device->imuReady = false;
         device->retryDue = device->io->micros(device->io->context);
     }
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("mode,%S"), LabanCommandModeName(mode));
+    LabanDevicePrintText(device, LABAN_LINE_OK, LABAN_TEXT("mode,%S"), LabanCommandModeName(mode), 0);
 }
 
 static void CommandRate(LabanDevice *const device, const LabanCommand *const command) {
@@ -100,7 +100,7 @@ static void CommandRate(LabanDevice *const device, const LabanCommand *const com
     LabanDeviceComputeScales(device);
     LabanDeviceSetOutputRate(device, device->settings.outputRate);
     device->lastDrain = device->io->micros(device->io->context);
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("rate,%.1f"), (double)LabanDeviceSampleRate(device));
+    LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("rate,%.1f"), LabanDeviceSampleRate(device));
 }
 
 static void CommandOut(LabanDevice *const device, const LabanCommand *const command) {
@@ -111,7 +111,7 @@ static void CommandOut(LabanDevice *const device, const LabanCommand *const comm
     LabanDeviceSetOutputRate(device, (uint16_t)(rate + 0.5f));
     device->outCount = 0;
     const float actual = device->outDivider == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)device->outDivider;
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("out,%.1f"), (double)actual);
+    LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("out,%.1f"), actual);
 }
 
 static void CommandDeclination(LabanDevice *const device, const LabanCommand *const command) {
@@ -136,7 +136,7 @@ static void CommandHelp(LabanDevice *const device) {
                                             "(ACK every 32 characters)\0"
                                             "UNCAL: forget the stored calibration\0";
     for (uint8_t index = 0; index < 7; index++) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index));
+        LabanDevicePrintText(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index), 0);
     }
     LABAN_DEVICE_SAY(device, LABAN_LINE_OK, LABAN_TEXT("help"));
 }
@@ -220,8 +220,9 @@ static void CalibrationCharacter(LabanDevice *const device, const char character
         StartSave(device, SAVED_CALIBRATION); /* answered when stored */
         return;
     }
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("cal,calibration refused (nothing changed): %S at field %u"),
-                       LabanTextListItem(calTextErrors, (uint8_t)LabanCalTextGetError(parser)), (unsigned)LabanCalTextGetErrorField(parser));
+    LabanDevicePrintText(device, LABAN_LINE_ERR, LABAN_TEXT("cal,calibration refused (nothing changed): %S at field %u"),
+                         LabanTextListItem(calTextErrors, (uint8_t)LabanCalTextGetError(parser)),
+                         (unsigned)LabanCalTextGetErrorField(parser));
     device->calibrationFailed = true;
     if (character == '\n') {
         EndCalibration(device);

@@ -24,6 +24,14 @@ extern "C" {
 void LabanDevicePrintUnsigned(LabanDevice *device, LabanLineType type, const char *formatFlash, unsigned first,
                               unsigned second, unsigned third);
 
+/** A whole line whose format takes a flash text (%S) and then, if it says so, an
+ *  `unsigned` (%u): in registers, as LabanDevicePrintUnsigned. */
+void LabanDevicePrintText(LabanDevice *device, LabanLineType type, const char *formatFlash, const char *textFlash,
+                          unsigned number);
+
+/** A whole line whose format takes one number (%.Nf): in registers. */
+void LabanDevicePrintFloat(LabanDevice *device, LabanLineType type, const char *formatFlash, float value);
+
 /** Fusion rate from the MPU6050 settings, Hz. */
 float LabanDeviceSampleRate(const LabanDevice *device);
 
