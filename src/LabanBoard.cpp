@@ -92,16 +92,21 @@ LabanI2c LabanWireTransport(TwoWire &wire) {
 }
 
 LabanBoard::LabanBoard(TwoWire &wire, HardwareSerial &serial) : wire_(wire), serial_(serial) {
-    io_.i2c = LabanWireTransport(wire);
-    io_.eeprom.read = EepromRead;
-    io_.eeprom.write = EepromWrite;
-    io_.eeprom.ready = EepromReady;
+    /* The functions from a copy in flash (on the AVR a pointer stored by code costs four
+     * instructions), then the three contexts. */
+    static const LabanDeviceIo functions PROGMEM = {
+        {WireRead, WireWrite, NULL},
+        {EepromRead, EepromWrite, EepromReady, NULL},
+        SerialWrite,
+        SerialWritable,
+        SerialRead,
+        Micros,
+        Delay,
+        NULL,
+    };
+    memcpy_P(&io_, &functions, sizeof io_);
+    io_.i2c.context = &wire;
     io_.eeprom.context = this;
-    io_.write = SerialWrite;
-    io_.writable = SerialWritable;
-    io_.read = SerialRead;
-    io_.micros = Micros;
-    io_.delay = Delay;
     io_.context = this;
 }
 
