@@ -153,7 +153,8 @@ void LabanDeviceCalibrationLine(LabanDevice *const device) {
     LabanLineBegin(line, LABAN_LINE_CAL);
     LabanLineAppend(line, LABAN_TEXT(",2,%u"), (unsigned)set->flags); /* the upload line's version 2 */
     for (uint8_t index = 0; index < LABAN_CALIBRATION_NUMBERS; index++) {
-        LabanLineAppend(line, LABAN_TEXT(",%.6f"), (double)LabanCalibrationSetGetNumber(set, index));
+        LabanLineField(line);
+        LabanLinePutFixed(line, LabanCalibrationSetGetNumber(set, index), 6);
     }
     /* Six decimals to read; the fingerprint to check the bits (LabanCalStoreFingerprint). */
     LabanLineAppend(line, LABAN_TEXT(",crc=%X%X"), (unsigned)(fingerprint >> 8), (unsigned)(fingerprint & 0xFFu));
