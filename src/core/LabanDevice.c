@@ -113,17 +113,21 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
     const LabanMagChip chip = setup->magChip;
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_CAP);
-    LabanLineAppend(line, LABAN_TEXT(",fw=%S,imu="), LABAN_TEXT(LABAN_VERSION));
+    LabanLinePutFlash(line, LABAN_TEXT(",fw=" LABAN_VERSION ",imu="));
     if (device->imuReady) {
-        LabanLineAppend(line, LABAN_TEXT("MPU6050@%X"), (unsigned)setup->imuAddress);
+        LabanLinePutFlash(line, LABAN_TEXT("MPU6050@"));
+        LabanLinePutHex(line, setup->imuAddress);
     } else {
-        LabanLineAppend(line, LABAN_TEXT("none")); /* not found (yet: the boot is tried again) */
+        LabanLinePutFlash(line, LABAN_TEXT("none")); /* not found (yet: the boot is tried again) */
     }
-    LabanLineAppend(line, LABAN_TEXT(",mag=%S"),
-                    LabanTextListItem(LABAN_TEXT("none\0HMC5883L\0HMC5883L-nordy\0QMC5883L"), (uint8_t)chip));
+    LabanLinePutFlash(line, LABAN_TEXT(",mag="));
+    LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT("none\0HMC5883L\0HMC5883L-nordy\0QMC5883L"), (uint8_t)chip));
     if (chip != LABAN_MAG_NONE) {
-        LabanLineAppend(line, LABAN_TEXT("@%X%S"), (unsigned)setup->magAddress,
-                        setup->magBypass ? LABAN_TEXT("-bypass") : LABAN_TEXT(""));
+        LabanLinePutFlash(line, LABAN_TEXT("@"));
+        LabanLinePutHex(line, setup->magAddress);
+        if (setup->magBypass) {
+            LabanLinePutFlash(line, LABAN_TEXT("-bypass"));
+        }
     }
     char axes[7];
     for (uint8_t axis = 0; axis < 3; axis++) {
@@ -132,17 +136,23 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
         axes[2 * axis + 1] = (char)('x' + (value < 0 ? -value : value) - 1);
     }
     axes[6] = '\0';
-    LabanLineAppend(line, LABAN_TEXT(",magaxes=%s"), axes);
-    LabanLineAppend(line,
-                    LABAN_TEXT(",acc=%ug,gyr=%udps,dlpf=%u,rate=%.1f,out=%.1f,magrate=%u,mode=%S,est=laban,cal=%S,"
-                               "calflags=%u,decl=%.2f,field=%.1f,baud=%U"),
-                    2u << (unsigned)settings->imu.accelRange, 250u << (unsigned)settings->imu.gyroRange,
-                    (unsigned)settings->imu.dlpf, (double)LabanDeviceSampleRate(device), (double)OutputRate(device),
+    LabanLinePutFlash(line, LABAN_TEXT(",magaxes="));
+    LabanLinePutText(line, axes);
+    LabanLineAppend(line, LABAN_TEXT(",acc=%ug,gyr=%udps,dlpf=%u,rate="), 2u << (unsigned)settings->imu.accelRange,
+                    250u << (unsigned)settings->imu.gyroRange, (unsigned)settings->imu.dlpf);
+    LabanLinePutFixed(line, LabanDeviceSampleRate(device), 1);
+    LabanLinePutFlash(line, LABAN_TEXT(",out="));
+    LabanLinePutFixed(line, OutputRate(device), 1);
+    LabanLineAppend(line, LABAN_TEXT(",magrate=%u,mode=%S,est=laban,cal=%S,calflags=%u,decl="),
                     chip == LABAN_MAG_NONE ? 0u : chip == LABAN_MAG_QMC5883L ? 100u : 75u,
                     LabanCommandModeName(device->mode),
                     device->calibration.flags != 0 ? LABAN_TEXT("eeprom") : LABAN_TEXT("defaults"),
-                    (unsigned)device->calibration.flags, (double)device->calibration.declinationDeg,
-                    (double)device->calibration.fieldUt, settings->baud);
+                    (unsigned)device->calibration.flags);
+    LabanLinePutFixed(line, device->calibration.declinationDeg, 2);
+    LabanLinePutFlash(line, LABAN_TEXT(",field="));
+    LabanLinePutFixed(line, device->calibration.fieldUt, 1);
+    LabanLinePutFlash(line, LABAN_TEXT(",baud="));
+    LabanLinePutUnsigned(line, settings->baud);
     LabanLineEnd(line);
 }
 
