@@ -319,8 +319,9 @@ void LabanDeviceBegin(LabanDevice *const device, const LabanDeviceIo *const io,
     device->mode = settings->mode;
     LabanLineInitialise(&device->line, io->write, io->context);
     LabanCommandReaderClear(&device->input.command);
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_HELLO, LABAN_TEXT("Laban,%S,%S"), LABAN_TEXT(LABAN_VERSION),
-                       LabanTextListItem(LABAN_TEXT("unknown\0power\0external\0watchdog\0brownout"), (uint8_t)cause));
+    LabanDevicePrintText(device, LABAN_LINE_HELLO, LABAN_TEXT("Laban," LABAN_VERSION ",%S"),
+                         LabanTextListItem(LABAN_TEXT("unknown\0power\0external\0watchdog\0brownout"), (uint8_t)cause),
+                         0);
     LoadCalibration(device);
     device->imuReady = StartSensors(device);
     LabanDeviceCapabilityLine(device);
