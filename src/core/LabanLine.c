@@ -87,18 +87,15 @@ void LabanLinePutFixed(LabanLine *const line, const float value, const uint8_t d
 
 void LabanLineEnd(LabanLine *const line) {
     if (line->framed) {
+        /* The checksum is taken before the `*`; what Put adds to it after is unused. */
         const uint8_t checksum = line->checksum;
-        line->sink(line->context, '*');
-        char text[3];
-        const size_t length = LabanNumberFormatHex8(checksum, text, sizeof text);
-        for (size_t index = 0; index < length; index++) {
-            line->sink(line->context, text[index]);
-        }
+        Put(line, '*');
+        LabanLinePutHex(line, checksum);
         line->sequence++;
         line->framed = false;
     }
-    line->sink(line->context, '\r');
-    line->sink(line->context, '\n');
+    Put(line, '\r');
+    Put(line, '\n');
 }
 
 void LabanLineAppendV(LabanLine *const line, const char *formatFlash, va_list arguments) {
