@@ -66,8 +66,13 @@ void LabanLinePutFlash(LabanLine *const line, const char *const textFlash) {
 }
 
 void LabanLinePutInteger(LabanLine *const line, const int32_t value) {
-    char text[12];
-    PutBuffer(line, text, LabanNumberFormatInt32(value, text, sizeof text));
+    /* The sign, then the magnitude (INT32_MIN's too: its negation is exact in uint32_t). */
+    uint32_t magnitude = (uint32_t)value;
+    if (value < 0) {
+        Put(line, '-');
+        magnitude = 0u - magnitude;
+    }
+    LabanLinePutUnsigned(line, magnitude);
 }
 
 void LabanLinePutUnsigned(LabanLine *const line, const uint32_t value) {
@@ -76,8 +81,11 @@ void LabanLinePutUnsigned(LabanLine *const line, const uint32_t value) {
 }
 
 void LabanLinePutHex(LabanLine *const line, const uint8_t value) {
-    char text[3];
-    PutBuffer(line, text, LabanNumberFormatHex8(value, text, sizeof text));
+    for (uint8_t shift = 8; shift > 0;) {
+        shift = (uint8_t)(shift - 4u);
+        const uint8_t nibble = (uint8_t)((value >> shift) & 0x0Fu);
+        Put(line, (char)(nibble < 10u ? '0' + nibble : 'A' - 10 + nibble));
+    }
 }
 
 void LabanLinePutFixed(LabanLine *const line, const float value, const uint8_t decimals) {
