@@ -172,6 +172,15 @@ static uint8_t RecordByte(const LabanCalStore *const store, const uint8_t offset
     }
 }
 
+/* Writes `value` at `address` unless it is there already; whether it wrote. */
+static bool Update(const LabanEeprom *const eeprom, const uint16_t address, const uint8_t value) {
+    if (eeprom->read(eeprom->context, address) == value) {
+        return false;
+    }
+    eeprom->write(eeprom->context, address, value);
+    return true;
+}
+
 bool LabanCalStoreStep(LabanCalStore *const store) {
     const LabanEeprom *const eeprom = &store->eeprom;
     if (store->job == JOB_NONE) {
@@ -185,8 +194,7 @@ bool LabanCalStoreStep(LabanCalStore *const store) {
         for (; store->position < 2; store->position++) {
             const uint8_t slot = (store->current == 0) == (store->position == 0) ? 1u : 0u;
             const uint16_t address = SlotAddress(store, slot);
-            if (eeprom->read(eeprom->context, address) != BLANK) {
-                eeprom->write(eeprom->context, address, BLANK);
+            if (Update(eeprom, address, BLANK)) {
                 store->position++;
                 return false;
             }
@@ -213,8 +221,7 @@ bool LabanCalStoreStep(LabanCalStore *const store) {
                 store->crc = LabanCalStoreCrc16(store->crc, value);
             }
         }
-        if (eeprom->read(eeprom->context, address) != value) {
-            eeprom->write(eeprom->context, address, value);
+        if (Update(eeprom, address, value)) {
             return false;
         }
     }
