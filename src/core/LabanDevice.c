@@ -161,13 +161,16 @@ void LabanDeviceCalibrationLine(LabanDevice *const device) {
     const uint16_t fingerprint = LabanCalStoreFingerprint(set);
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_CAL);
-    LabanLineAppend(line, LABAN_TEXT(",2,%u"), (unsigned)set->flags); /* the upload line's version 2 */
+    LabanLinePutFlash(line, LABAN_TEXT(",2,")); /* the upload line's version 2 */
+    LabanLinePutUnsigned(line, set->flags);
     for (uint8_t index = 0; index < LABAN_CALIBRATION_NUMBERS; index++) {
         LabanLineField(line);
         LabanLinePutFixed(line, LabanCalibrationSetGetNumber(set, index), 6);
     }
     /* Six decimals to read; the fingerprint to check the bits (LabanCalStoreFingerprint). */
-    LabanLineAppend(line, LABAN_TEXT(",crc=%X%X"), (unsigned)(fingerprint >> 8), (unsigned)(fingerprint & 0xFFu));
+    LabanLinePutFlash(line, LABAN_TEXT(",crc="));
+    LabanLinePutHex(line, (uint8_t)(fingerprint >> 8));
+    LabanLinePutHex(line, (uint8_t)fingerprint);
     LabanLineEnd(line);
 }
 
