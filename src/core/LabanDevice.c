@@ -9,6 +9,7 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "LabanDeviceInternal.h"
 #include "LabanText.h"
@@ -313,10 +314,7 @@ void LabanDeviceDefaults(LabanDeviceSettings *const settings) {
 
 void LabanDeviceBegin(LabanDevice *const device, const LabanDeviceIo *const io,
                       const LabanDeviceSettings *const settings, const LabanResetCause cause) {
-    uint8_t *const bytes = (uint8_t *)device;
-    for (size_t index = 0; index < sizeof *device; index++) {
-        bytes[index] = 0;
-    }
+    memset(device, 0, sizeof *device);
     device->io = io;
     device->settings = *settings;
     device->mode = settings->mode;

@@ -5,6 +5,7 @@
 #include "LabanSensors.h"
 
 #include <stddef.h>
+#include <string.h>
 
 #include "LabanConvention.h"
 #include "LabanRegister.h"
@@ -13,10 +14,7 @@
 #define MAG_NOT_FOUND 0u
 
 void LabanSensorsClear(LabanSensorSetup *const setup) {
-    uint8_t *const bytes = (uint8_t *)setup;
-    for (size_t index = 0; index < sizeof *setup; index++) {
-        bytes[index] = 0;
-    }
+    memset(setup, 0, sizeof *setup);
 }
 
 /** A failed transfer as a status: no acknowledge of the address is "missing", the rest the bus. */
