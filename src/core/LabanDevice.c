@@ -86,11 +86,11 @@ LABAN_NOINLINE void LabanDevicePrintFloat(LabanDevice *const device, const Laban
 
 /** The estimator's settings: the defaults (from flash) with the calibration's declination. */
 static void FilterSettings(const LabanDevice *const device, LabanFilterSettings *const settings) {
-    uint8_t *const out = (uint8_t *)settings;
-    const uint8_t *const in = (const uint8_t *)&filterDefaults;
-    for (size_t index = 0; index < sizeof *settings; index++) {
-        out[index] = LABAN_FLASH_BYTE(in + index);
-    }
+#if defined(__AVR__)
+    memcpy_P(settings, &filterDefaults, sizeof *settings);
+#else
+    memcpy(settings, &filterDefaults, sizeof *settings);
+#endif
     settings->declination = device->calibration.declinationDeg;
 }
 
