@@ -9,6 +9,7 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "LabanDeviceInternal.h"
 #include "LabanText.h"
@@ -58,21 +59,38 @@ void LabanDeviceSetOutputRate(LabanDevice *const device, const uint16_t rate) {
 }
 
 void LabanDeviceComputeScales(LabanDevice *const device) {
-    device->accelScale = LABAN_STANDARD_GRAVITY / LabanMpu6050AccelSensitivity(device->settings.imu.accelRange);
-    device->gyroScale = LABAN_RADIANS_PER_DEGREE / LabanMpu6050GyroSensitivity(device->settings.imu.gyroRange);
+    device->accelScale = LabanMpu6050AccelScale(device->settings.imu.accelRange);
+    device->gyroScale = LabanMpu6050GyroScale(device->settings.imu.gyroRange);
     device->magScale = LabanSensorsMagnetometerScale(&device->setup, &device->settings.hmc, &device->settings.qmc);
     device->dt = 1.0f / LabanDeviceSampleRate(device);
+}
+
+LABAN_NOINLINE void LabanDevicePrintUnsigned(LabanDevice *const device, const LabanLineType type,
+                                            const char *const formatFlash, const unsigned first, const unsigned second,
+                                            const unsigned third) {
+    LABAN_DEVICE_PRINT(device, type, formatFlash, first, second, third);
+}
+
+LABAN_NOINLINE void LabanDevicePrintText(LabanDevice *const device, const LabanLineType type,
+                                        const char *const formatFlash, const char *const textFlash,
+                                        const unsigned number) {
+    LABAN_DEVICE_PRINT(device, type, formatFlash, textFlash, number);
+}
+
+LABAN_NOINLINE void LabanDevicePrintFloat(LabanDevice *const device, const LabanLineType type,
+                                         const char *const formatFlash, const float value) {
+    LABAN_DEVICE_PRINT(device, type, formatFlash, (double)value);
 }
 
 /* --- estimator -------------------------------------------------------------------- */
 
 /** The estimator's settings: the defaults (from flash) with the calibration's declination. */
 static void FilterSettings(const LabanDevice *const device, LabanFilterSettings *const settings) {
-    uint8_t *const out = (uint8_t *)settings;
-    const uint8_t *const in = (const uint8_t *)&filterDefaults;
-    for (size_t index = 0; index < sizeof *settings; index++) {
-        out[index] = LABAN_FLASH_BYTE(in + index);
-    }
+#if defined(__AVR__)
+    memcpy_P(settings, &filterDefaults, sizeof *settings);
+#else
+    memcpy(settings, &filterDefaults, sizeof *settings);
+#endif
     settings->declination = device->calibration.declinationDeg;
 }
 
@@ -96,17 +114,21 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
     const LabanMagChip chip = setup->magChip;
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_CAP);
-    LabanLineAppend(line, LABAN_TEXT(",fw=%S,imu="), LABAN_TEXT(LABAN_VERSION));
+    LabanLinePutFlash(line, LABAN_TEXT(",fw=" LABAN_VERSION ",imu="));
     if (device->imuReady) {
-        LabanLineAppend(line, LABAN_TEXT("MPU6050@%X"), (unsigned)setup->imuAddress);
+        LabanLinePutFlash(line, LABAN_TEXT("MPU6050@"));
+        LabanLinePutHex(line, setup->imuAddress);
     } else {
-        LabanLineAppend(line, LABAN_TEXT("none")); /* not found (yet: the boot is tried again) */
+        LabanLinePutFlash(line, LABAN_TEXT("none")); /* not found (yet: the boot is tried again) */
     }
-    LabanLineAppend(line, LABAN_TEXT(",mag=%S"),
-                    LabanTextListItem(LABAN_TEXT("none\0HMC5883L\0HMC5883L-nordy\0QMC5883L"), (uint8_t)chip));
+    LabanLinePutFlash(line, LABAN_TEXT(",mag="));
+    LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT("none\0HMC5883L\0HMC5883L-nordy\0QMC5883L"), (uint8_t)chip));
     if (chip != LABAN_MAG_NONE) {
-        LabanLineAppend(line, LABAN_TEXT("@%X%S"), (unsigned)setup->magAddress,
-                        setup->magBypass ? LABAN_TEXT("-bypass") : LABAN_TEXT(""));
+        LabanLinePutFlash(line, LABAN_TEXT("@"));
+        LabanLinePutHex(line, setup->magAddress);
+        if (setup->magBypass) {
+            LabanLinePutFlash(line, LABAN_TEXT("-bypass"));
+        }
     }
     char axes[7];
     for (uint8_t axis = 0; axis < 3; axis++) {
@@ -115,17 +137,23 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
         axes[2 * axis + 1] = (char)('x' + (value < 0 ? -value : value) - 1);
     }
     axes[6] = '\0';
-    LabanLineAppend(line, LABAN_TEXT(",magaxes=%s"), axes);
-    LabanLineAppend(line,
-                    LABAN_TEXT(",acc=%ug,gyr=%udps,dlpf=%u,rate=%.1f,out=%.1f,magrate=%u,mode=%S,est=laban,cal=%S,"
-                               "calflags=%u,decl=%.2f,field=%.1f,baud=%U"),
-                    2u << (unsigned)settings->imu.accelRange, 250u << (unsigned)settings->imu.gyroRange,
-                    (unsigned)settings->imu.dlpf, (double)LabanDeviceSampleRate(device), (double)OutputRate(device),
+    LabanLinePutFlash(line, LABAN_TEXT(",magaxes="));
+    LabanLinePutText(line, axes);
+    LabanLineAppend(line, LABAN_TEXT(",acc=%ug,gyr=%udps,dlpf=%u,rate="), 2u << (unsigned)settings->imu.accelRange,
+                    250u << (unsigned)settings->imu.gyroRange, (unsigned)settings->imu.dlpf);
+    LabanLinePutFixed(line, LabanDeviceSampleRate(device), 1);
+    LabanLinePutFlash(line, LABAN_TEXT(",out="));
+    LabanLinePutFixed(line, OutputRate(device), 1);
+    LabanLineAppend(line, LABAN_TEXT(",magrate=%u,mode=%S,est=laban,cal=%S,calflags=%u,decl="),
                     chip == LABAN_MAG_NONE ? 0u : chip == LABAN_MAG_QMC5883L ? 100u : 75u,
                     LabanCommandModeName(device->mode),
                     device->calibration.flags != 0 ? LABAN_TEXT("eeprom") : LABAN_TEXT("defaults"),
-                    (unsigned)device->calibration.flags, (double)device->calibration.declinationDeg,
-                    (double)device->calibration.fieldUt, settings->baud);
+                    (unsigned)device->calibration.flags);
+    LabanLinePutFixed(line, device->calibration.declinationDeg, 2);
+    LabanLinePutFlash(line, LABAN_TEXT(",field="));
+    LabanLinePutFixed(line, device->calibration.fieldUt, 1);
+    LabanLinePutFlash(line, LABAN_TEXT(",baud="));
+    LabanLinePutUnsigned(line, settings->baud);
     LabanLineEnd(line);
 }
 
@@ -134,42 +162,46 @@ void LabanDeviceCalibrationLine(LabanDevice *const device) {
     const uint16_t fingerprint = LabanCalStoreFingerprint(set);
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_CAL);
-    LabanLineAppend(line, LABAN_TEXT(",2,%u"), (unsigned)set->flags); /* the upload line's version 2 */
+    LabanLinePutFlash(line, LABAN_TEXT(",2,")); /* the upload line's version 2 */
+    LabanLinePutUnsigned(line, set->flags);
     for (uint8_t index = 0; index < LABAN_CALIBRATION_NUMBERS; index++) {
-        LabanLineAppend(line, LABAN_TEXT(",%.6f"), (double)LabanCalibrationSetGetNumber(set, index));
+        LabanLineField(line);
+        LabanLinePutFixed(line, LabanCalibrationSetGetNumber(set, index), 6);
     }
     /* Six decimals to read; the fingerprint to check the bits (LabanCalStoreFingerprint). */
-    LabanLineAppend(line, LABAN_TEXT(",crc=%X%X"), (unsigned)(fingerprint >> 8), (unsigned)(fingerprint & 0xFFu));
+    LabanLinePutFlash(line, LABAN_TEXT(",crc="));
+    LabanLinePutHex(line, (uint8_t)(fingerprint >> 8));
+    LabanLinePutHex(line, (uint8_t)fingerprint);
     LabanLineEnd(line);
 }
 
 /* --- boot ------------------------------------------------------------------------- */
 
 void LabanDeviceBusMessage(LabanDevice *const device, const LabanLineType type) {
-    LABAN_DEVICE_PRINT(device, type,
-                       device->setup.lastResult == LABAN_I2C_TIMEOUT
-                           ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; check for a short and "
-                                        "the pull-ups; power-cycle the sensors")
-                           : LABAN_TEXT("bus,I2C transfer failed: check the wires and the pull-ups"));
+    LABAN_DEVICE_SAY(device, type,
+                     device->setup.lastResult == LABAN_I2C_TIMEOUT
+                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; check for a short and "
+                                      "the pull-ups; power-cycle the sensors")
+                         : LABAN_TEXT("bus,I2C transfer failed: check the wires and the pull-ups"));
 }
 
 static void ImuFailed(LabanDevice *const device, const LabanSensorsStatus status) {
     const LabanSensorSetup *const setup = &device->setup;
     if (status == LABAN_SENSORS_MISSING) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
-                           LABAN_TEXT("nompu,MPU6050 not answering at 0x68 or 0x69: check SDA=A4 SCL=A5 VCC GND "
-                                      "(AD0 low for 0x68); trying again every 2 s"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
+                         LABAN_TEXT("nompu,MPU6050 not answering at 0x68 or 0x69: check SDA=A4 SCL=A5 VCC GND "
+                                    "(AD0 low for 0x68); trying again every 2 s"));
     } else if (status == LABAN_SENSORS_UNSUPPORTED) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
-                           LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X: not an MPU6050 register map "
-                                      "(fit an MPU6050 GY-521); trying again every 2 s"),
-                           (unsigned)setup->imuAddress, (unsigned)setup->whoAmI);
+        LabanDevicePrintUnsigned(device, LABAN_LINE_ERR,
+                                 LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X: not an MPU6050 register map "
+                                            "(fit an MPU6050 GY-521); trying again every 2 s"),
+                                 (unsigned)setup->imuAddress, (unsigned)setup->whoAmI, 0);
     } else if (status == LABAN_SENSORS_VERIFY) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
-                           LABAN_TEXT("verify,MPU6050 register 0x%X reads 0x%X after writing 0x%X: check the "
-                                      "wiring and power; trying again every 2 s"),
-                           (unsigned)setup->verifyRegister, (unsigned)setup->verifyRead,
-                           (unsigned)setup->verifyWritten);
+        LabanDevicePrintUnsigned(device, LABAN_LINE_ERR,
+                                 LABAN_TEXT("verify,MPU6050 register 0x%X reads 0x%X after writing 0x%X: check the "
+                                            "wiring and power; trying again every 2 s"),
+                                 (unsigned)setup->verifyRegister, (unsigned)setup->verifyRead,
+                                 (unsigned)setup->verifyWritten);
     } else {
         LabanDeviceBusMessage(device, LABAN_LINE_ERR);
     }
@@ -190,27 +222,27 @@ static void StartMagnetometer(LabanDevice *const device) {
         status = LabanSensorsReadMagnetometer(&io->i2c, setup, device->magCounts, &fresh, &device->magValid);
         if (status == LABAN_SENSORS_OK && !fresh) {
             setup->magChip = LABAN_MAG_HMC5883L_NO_RDY;
-            LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                               LABAN_TEXT("mag,HMC5883L look-alike at 0x1E never sets its data-ready bit (a DA5883?): "
-                                          "read on a 75 Hz timer instead"));
+            LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
+                             LABAN_TEXT("mag,HMC5883L look-alike at 0x1E never sets its data-ready bit (a DA5883?): "
+                                        "read on a 75 Hz timer instead"));
         }
     }
     if (status == LABAN_SENSORS_OK) {
         return;
     }
     if (setup->lookAlike == LABAN_LOOKALIKE_QMC5883P) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("mag,QMC5883P at 0x2C uses another register map that Laban does not drive: "
-                                      "roll and pitch only"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
+                         LABAN_TEXT("mag,QMC5883P at 0x2C uses another register map that Laban does not drive: "
+                                    "roll and pitch only"));
     } else if (setup->lookAlike == LABAN_LOOKALIKE_UNKNOWN_1E) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("badid,chip at 0x1E reads ID 0x%X%X%X not H43 (not an HMC5883L): roll and "
-                                      "pitch only"),
-                           (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
+        LabanDevicePrintUnsigned(device, LABAN_LINE_WARN,
+                                 LABAN_TEXT("badid,chip at 0x1E reads ID 0x%X%X%X not H43 (not an HMC5883L): roll and "
+                                            "pitch only"),
+                                 (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
     } else if (status == LABAN_SENSORS_MISSING) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("nomag,no magnetometer at 0x1E (HMC5883L) or 0x0D (QMC5883L) nor behind the "
-                                      "MPU6050 (GY-87): roll and pitch only; check its SDA SCL and VCC"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
+                         LABAN_TEXT("nomag,no magnetometer at 0x1E (HMC5883L) or 0x0D (QMC5883L) nor behind the "
+                                    "MPU6050 (GY-87): roll and pitch only; check its SDA SCL and VCC"));
     } else {
         LabanDeviceBusMessage(device, LABAN_LINE_WARN);
     }
@@ -233,10 +265,10 @@ static bool StartSensors(LabanDevice *const device) {
         return false;
     }
     if (LabanMpu6050GetSupport(setup->imuChip) != LABAN_MPU6050_SUPPORT_FULL) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X (not an MPU6050 but the same "
-                                      "registers): used as an MPU6050"),
-                           (unsigned)setup->imuAddress, (unsigned)setup->whoAmI);
+        LabanDevicePrintUnsigned(device, LABAN_LINE_WARN,
+                                 LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X (not an MPU6050 but the same "
+                                            "registers): used as an MPU6050"),
+                                 (unsigned)setup->imuAddress, (unsigned)setup->whoAmI, 0);
     }
     StartMagnetometer(device);
     LabanDeviceComputeScales(device);
@@ -255,16 +287,16 @@ static void LoadCalibration(LabanDevice *const device) {
     device->storeStatus = LabanCalStoreLoad(&device->store, &device->calibration).status;
     switch (device->storeStatus) {
     case LABAN_CALSTORE_LOADED:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("eeprom,calibration loaded from EEPROM"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_INFO, LABAN_TEXT("eeprom,calibration loaded from EEPROM"));
         break;
     case LABAN_CALSTORE_EMPTY:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("eeprom,no calibration in EEPROM: uncalibrated (upload one: laban calibrate)"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
+                         LABAN_TEXT("eeprom,no calibration in EEPROM: uncalibrated (upload one: laban calibrate)"));
         break;
     default:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                           LABAN_TEXT("eeprom,calibration in EEPROM damaged or of another version: uncalibrated; "
-                                      "upload it again"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
+                         LABAN_TEXT("eeprom,calibration in EEPROM damaged or of another version: uncalibrated; "
+                                    "upload it again"));
         break;
     }
 }
@@ -282,17 +314,15 @@ void LabanDeviceDefaults(LabanDeviceSettings *const settings) {
 
 void LabanDeviceBegin(LabanDevice *const device, const LabanDeviceIo *const io,
                       const LabanDeviceSettings *const settings, const LabanResetCause cause) {
-    uint8_t *const bytes = (uint8_t *)device;
-    for (size_t index = 0; index < sizeof *device; index++) {
-        bytes[index] = 0;
-    }
+    memset(device, 0, sizeof *device);
     device->io = io;
     device->settings = *settings;
     device->mode = settings->mode;
     LabanLineInitialise(&device->line, io->write, io->context);
     LabanCommandReaderClear(&device->input.command);
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_HELLO, LABAN_TEXT("Laban,%S,%S"), LABAN_TEXT(LABAN_VERSION),
-                       LabanTextListItem(LABAN_TEXT("unknown\0power\0external\0watchdog\0brownout"), (uint8_t)cause));
+    LabanDevicePrintText(device, LABAN_LINE_HELLO, LABAN_TEXT("Laban," LABAN_VERSION ",%S"),
+                         LabanTextListItem(LABAN_TEXT("unknown\0power\0external\0watchdog\0brownout"), (uint8_t)cause),
+                         0);
     LoadCalibration(device);
     device->imuReady = StartSensors(device);
     LabanDeviceCapabilityLine(device);
@@ -302,12 +332,11 @@ void LabanDeviceBegin(LabanDevice *const device, const LabanDeviceIo *const io,
 
 static void ScaleCounts(const int16_t *counts, float scale, float *out);
 
-/** The last magnetometer reading in the body frame, µT, uncalibrated. */
-static LabanVector3 FieldInBody(const LabanDevice *const device) {
-    LabanVector3 chip;
-    ScaleCounts(device->magCounts, device->magScale, &chip.x);
-    LabanAxisMapToBodyMany(&device->settings.magAxes, &chip.x, 1, &chip.x);
-    return chip;
+/** The last magnetometer reading in the body frame, µT, uncalibrated, into field[3]
+ *  (by pointer: a LabanVector3 returned costs its copy on the AVR). */
+static void FieldInBody(const LabanDevice *const device, float *const field) {
+    ScaleCounts(device->magCounts, device->magScale, field);
+    LabanAxisMapToBodyMany(&device->settings.magAxes, field, 1, field);
 }
 
 /** Whether a streamed line fits in the transmit buffer now; counts it late otherwise. */
@@ -340,37 +369,52 @@ LABAN_NOINLINE static void RawLine(LabanDevice *const device, const LabanMpu6050
 
 LABAN_NOINLINE static void AttitudeLine(LabanDevice *const device) {
     const LabanEuler euler = LabanQuaternionToEuler(LabanFilterGetQuaternion(&device->filter));
+    const float angles[3] = {euler.roll, euler.pitch, euler.heading};
     const bool hasMag = device->setup.magChip != LABAN_MAG_NONE;
-    if (device->mode == LABAN_MODE_PLOT) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_PLAIN,
-                           hasMag ? LABAN_TEXT("roll:%.2f,pitch:%.2f,heading:%.2f") : LABAN_TEXT("roll:%.2f,pitch:%.2f"),
-                           (double)euler.roll, (double)euler.pitch, (double)euler.heading);
-        return;
-    }
-    const unsigned flags = LabanFilterGetStatus(&device->filter, BIAS_SETTLED_DPS);
+    /* The plotter's `roll:R,pitch:P[,heading:H]`, or `$LBATT,seq,sample,R,P,[H],flags`:
+     * one piece at a time, no argument list. */
+    const bool plot = device->mode == LABAN_MODE_PLOT;
     LabanLine *const line = &device->line;
-    LabanLineBegin(line, LABAN_LINE_ATT);
-    LabanLineAppend(line, LABAN_TEXT(",%U,%.2f,%.2f,"), device->sample, (double)euler.roll, (double)euler.pitch);
-    if (hasMag) {
-        LabanLineAppend(line, LABAN_TEXT("%.2f"), (double)euler.heading);
+    LabanLineBegin(line, plot ? LABAN_LINE_PLAIN : LABAN_LINE_ATT);
+    if (!plot) {
+        LabanLineField(line);
+        LabanLinePutUnsigned(line, device->sample);
     }
-    LabanLineAppend(line, LABAN_TEXT(",%u"), flags);
+    for (uint8_t index = 0; index < 3; index++) {
+        const bool shown = index < 2 || hasMag;
+        if (plot) {
+            if (!shown) {
+                break;
+            }
+            LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT("roll:\0,pitch:\0,heading:"), index));
+        } else {
+            LabanLineField(line);
+        }
+        if (shown) {
+            LabanLinePutFixed(line, angles[index], 2);
+        }
+    }
+    if (!plot) {
+        LabanLineField(line);
+        LabanLinePutUnsigned(line, LabanFilterGetStatus(&device->filter, BIAS_SETTLED_DPS));
+    }
     LabanLineEnd(line);
 }
 
 /** PJRC MotionCal's `Raw:` line: 8192 per g, 16 per °/s, 10 per µT, uncalibrated, body frame. */
 LABAN_NOINLINE static void MotionCalLine(LabanDevice *const device, const LabanMpu6050Raw *const raw) {
-    const LabanVector3 field = FieldInBody(device); /* zero without a magnetometer (scale 0) */
-    const float scales[2] = {8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale,
-                             16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale};
-    const int16_t *const counts[2] = {raw->accel, raw->gyro};
+    float values[9];
+    ScaleCounts(raw->accel, 8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale, &values[0]);
+    ScaleCounts(raw->gyro, 16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale, &values[3]);
+    FieldInBody(device, &values[6]); /* zero without a magnetometer (scale 0) */
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_PLAIN);
-    LabanLineAppend(line, LABAN_TEXT("Raw:"));
+    LabanLinePutFlash(line, LABAN_TEXT("Raw:"));
     for (uint8_t index = 0; index < 9; index++) {
-        const float value = index < 6 ? (float)counts[index / 3][index % 3] * scales[index / 3]
-                                      : (&field.x)[index - 6] * 10.0f;
-        LabanLineAppend(line, index == 0 ? LABAN_TEXT("%.0f") : LABAN_TEXT(",%.0f"), (double)value);
+        if (index > 0) {
+            LabanLineField(line);
+        }
+        LabanLinePutFixed(line, index < 6 ? values[index] : values[index] * 10.0f, 0);
     }
     LabanLineEnd(line);
 }
@@ -393,11 +437,12 @@ static void ProcessSample(LabanDevice *const device, const uint8_t *const packet
     ScaleCounts(raw.accel, device->accelScale, &readings[1].x);
     LabanCalibrationApplyMany(&calibration->accelerometer, &readings[1].x, 1, &readings[1].x);
     const bool withField = device->magFresh;
-    readings[2] = LabanVector3Make(NAN, NAN, NAN);
     if (withField && device->magValid) {
-        readings[2] = FieldInBody(device);
+        FieldInBody(device, &readings[2].x);
         LabanCalibrationApplyMany(&calibration->magnetometer, &readings[2].x, 1, &readings[2].x);
         device->counters.magUsed++;
+    } else {
+        readings[2].x = readings[2].y = readings[2].z = NAN;
     }
     device->magFresh = false;
     LabanFilterUpdate(&device->filter, &readings[0], &readings[1], &readings[2], device->dt);

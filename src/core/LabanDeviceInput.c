@@ -21,7 +21,7 @@
 typedef enum { SAVED_CALIBRATION = 0, SAVED_DECLINATION, SAVED_ERASE } Saved;
 
 static void Busy(LabanDevice *const device) {
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("busy,still writing the EEPROM: send it again in a second"));
+    LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("busy,still writing the EEPROM: send it again in a second"));
 }
 
 static void StartSave(LabanDevice *const device, const Saved saved) {
@@ -38,16 +38,17 @@ void LabanDeviceServeSave(LabanDevice *const device) {
     device->saving = false;
     if (device->savedCommand == SAVED_ERASE) {
         device->storeStatus = LABAN_CALSTORE_EMPTY;
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("uncal"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_OK, LABAN_TEXT("uncal"));
         return;
     }
     device->storeStatus = LABAN_CALSTORE_LOADED;
     if (device->savedCommand == SAVED_DECLINATION) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("decl,%.2f"), (double)device->calibration.declinationDeg);
+        LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("decl,%.2f"), device->calibration.declinationDeg);
     } else {
         const uint16_t fingerprint = LabanCalStoreFingerprint(&device->calibration);
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("cal,%u,crc=%X%X"), (unsigned)device->calibration.flags,
-                           (unsigned)(fingerprint >> 8), (unsigned)(fingerprint & 0xFFu));
+        LabanDevicePrintUnsigned(device, LABAN_LINE_OK, LABAN_TEXT("cal,%u,crc=%X%X"),
+                                 (unsigned)device->calibration.flags,
+                                 (unsigned)(fingerprint >> 8), (unsigned)(fingerprint & 0xFFu));
     }
 }
 
@@ -66,7 +67,7 @@ static bool Argument(LabanDevice *const device, const LabanCommand *const comman
 static void CommandMode(LabanDevice *const device, const LabanCommand *const command) {
     const LabanMode mode = LabanCommandMode(command->argument, command->argumentLength);
     if (mode == LABAN_MODE_COUNT) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("range,MODE must be att raw plot motioncal or quiet"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("range,MODE must be att raw plot motioncal or quiet"));
         return;
     }
     device->mode = mode;
@@ -78,13 +79,13 @@ static void CommandMode(LabanDevice *const device, const LabanCommand *const com
         device->imuReady = false;
         device->retryDue = device->io->micros(device->io->context);
     }
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("mode,%S"), LabanCommandModeName(mode));
+    LabanDevicePrintText(device, LABAN_LINE_OK, LABAN_TEXT("mode,%S"), LabanCommandModeName(mode), 0);
 }
 
 static void CommandRate(LabanDevice *const device, const LabanCommand *const command) {
     float rate = 0.0f;
     if (!device->imuReady) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("nompu,no MPU6050: the rate cannot be set"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("nompu,no MPU6050: the rate cannot be set"));
         return;
     }
     if (!Argument(device, command, RATE_MIN, RATE_MAX, &rate)) {
@@ -99,7 +100,7 @@ static void CommandRate(LabanDevice *const device, const LabanCommand *const com
     LabanDeviceComputeScales(device);
     LabanDeviceSetOutputRate(device, device->settings.outputRate);
     device->lastDrain = device->io->micros(device->io->context);
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("rate,%.1f"), (double)LabanDeviceSampleRate(device));
+    LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("rate,%.1f"), LabanDeviceSampleRate(device));
 }
 
 static void CommandOut(LabanDevice *const device, const LabanCommand *const command) {
@@ -110,7 +111,7 @@ static void CommandOut(LabanDevice *const device, const LabanCommand *const comm
     LabanDeviceSetOutputRate(device, (uint16_t)(rate + 0.5f));
     device->outCount = 0;
     const float actual = device->outDivider == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)device->outDivider;
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("out,%.1f"), (double)actual);
+    LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("out,%.1f"), actual);
 }
 
 static void CommandDeclination(LabanDevice *const device, const LabanCommand *const command) {
@@ -135,9 +136,9 @@ static void CommandHelp(LabanDevice *const device) {
                                             "(ACK every 32 characters)\0"
                                             "UNCAL: forget the stored calibration\0";
     for (uint8_t index = 0; index < 7; index++) {
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index));
+        LabanDevicePrintText(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index), 0);
     }
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("help"));
+    LABAN_DEVICE_SAY(device, LABAN_LINE_OK, LABAN_TEXT("help"));
 }
 
 static void Execute(LabanDevice *const device, const LabanCommand *const command) {
@@ -163,7 +164,7 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
     case LABAN_COMMAND_CONF:
         LabanDeviceCapabilityLine(device);
         LabanDeviceCalibrationLine(device);
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_OK, LABAN_TEXT("conf"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_OK, LABAN_TEXT("conf"));
         break;
     case LABAN_COMMAND_UNCAL:
         LabanCalibrationSetDefaults(&device->calibration);
@@ -176,10 +177,10 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
         CommandHelp(device);
         break;
     case LABAN_COMMAND_BAD_CHECKSUM:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,command checksum does not match: ignored"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,command checksum does not match: ignored"));
         break;
     default:
-        LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: LBHELP lists them"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: LBHELP lists them"));
         break;
     }
 }
@@ -208,7 +209,7 @@ static void CalibrationCharacter(LabanDevice *const device, const char character
         const uint16_t taken = LabanCalTextGetTaken(parser);
         if ((uint16_t)(taken - device->acked) >= ACK_CHARACTERS) {
             device->acked = taken;
-            LABAN_DEVICE_PRINT(device, LABAN_LINE_ACK, LABAN_TEXT("%u"), taken);
+            LabanDevicePrintUnsigned(device, LABAN_LINE_ACK, LABAN_TEXT("%u"), taken, 0, 0);
         }
         return;
     }
@@ -219,8 +220,9 @@ static void CalibrationCharacter(LabanDevice *const device, const char character
         StartSave(device, SAVED_CALIBRATION); /* answered when stored */
         return;
     }
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("cal,calibration refused (nothing changed): %S at field %u"),
-                       LabanTextListItem(calTextErrors, (uint8_t)LabanCalTextGetError(parser)), (unsigned)LabanCalTextGetErrorField(parser));
+    LabanDevicePrintText(device, LABAN_LINE_ERR, LABAN_TEXT("cal,calibration refused (nothing changed): %S at field %u"),
+                         LabanTextListItem(calTextErrors, (uint8_t)LabanCalTextGetError(parser)),
+                         (unsigned)LabanCalTextGetErrorField(parser));
     device->calibrationFailed = true;
     if (character == '\n') {
         EndCalibration(device);
@@ -265,7 +267,7 @@ void LabanDeviceCollectInput(LabanDevice *const device) {
         if (input == LABAN_COMMAND_LINE) {
             device->lineReady = true; /* carried out by LabanDeviceServeInput */
         } else if (input == LABAN_COMMAND_TOO_LONG) {
-            LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,command longer than 63 characters: ignored"));
+            LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,command longer than 63 characters: ignored"));
             LabanCommandReaderClear(&device->input.command);
         } else if (input == LABAN_COMMAND_CALIBRATION) {
             BeginCalibration(device);

@@ -16,6 +16,22 @@ extern "C" {
 /** A whole line (LabanLinePrint on the device's line). */
 #define LABAN_DEVICE_PRINT(device, type, ...) LabanLinePrint(&(device)->line, (type), __VA_ARGS__)
 
+/** A whole line of fixed text (LabanLinePrintText on the device's line: no directives). */
+#define LABAN_DEVICE_SAY(device, type, textFlash) LabanLinePrintText(&(device)->line, (type), (textFlash))
+
+/** A whole line whose format takes up to three `unsigned` (%u, %X; those it does not
+ *  take are ignored): the arguments in registers, the argument list built once here. */
+void LabanDevicePrintUnsigned(LabanDevice *device, LabanLineType type, const char *formatFlash, unsigned first,
+                              unsigned second, unsigned third);
+
+/** A whole line whose format takes a flash text (%S) and then, if it says so, an
+ *  `unsigned` (%u): in registers, as LabanDevicePrintUnsigned. */
+void LabanDevicePrintText(LabanDevice *device, LabanLineType type, const char *formatFlash, const char *textFlash,
+                          unsigned number);
+
+/** A whole line whose format takes one number (%.Nf): in registers. */
+void LabanDevicePrintFloat(LabanDevice *device, LabanLineType type, const char *formatFlash, float value);
+
 /** Fusion rate from the MPU6050 settings, Hz. */
 float LabanDeviceSampleRate(const LabanDevice *device);
 
