@@ -33,6 +33,7 @@ import numpy as np
 
 from laban import twin
 from laban.firmware import Line, SimBoard
+from laban.firmware.sim import UNO_FLASH, flash_size_for
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "sim"))
@@ -47,7 +48,6 @@ ELF_BY_BAUD: dict[int, Path] = {
     1_000_000: FIRMWARE / "LabanFast" / "LabanFast.ino.elf",
 }
 FREQUENCY_HZ = 16_000_000
-UNO_FLASH = 32_256
 UNO_SRAM = 2_048
 FLASH_BUDGET = 24_576  #: 75 % of 32 KB
 SRAM_BUDGET = 1_536  #: 75 % of 2 KB, static + peak stack
@@ -86,19 +86,6 @@ def _need(path: Path, target: str) -> Path:
     if not path.is_file():
         raise SystemExit(f"{path.relative_to(ROOT)} is missing: run `{target}`")
     return path
-
-
-def program_bytes(elf: Path) -> tuple[int, int]:
-    """(flash, static SRAM) of an ELF: text + data, data + bss (avr-size)."""
-    fields = subprocess.run(["avr-size", str(elf)], check=True, capture_output=True, text=True).stdout.split("\n")[1]
-    text, data, bss = (int(value) for value in fields.split()[:3])
-    return text + data, data + bss
-
-
-def flash_size(elf: Path) -> int | None:
-    """None when the ELF fits the Uno; else the simulated ATmega328P gets 128 KB of
-    program memory (its 2 KB of SRAM unchanged), as the firmware tests do."""
-    return None if program_bytes(elf)[0] <= UNO_FLASH else 131_072
 
 
 # --- stages: the AVR bench programs ---------------------------------------------------------
@@ -211,7 +198,7 @@ def run_board(baud: int, rate: float, mode: str, window_s: float = WINDOW_S) -> 
     elf = _need(ELF_BY_BAUD[baud], "make sim")
     simulation = twin.simulate(SCENARIO, SETTLE_S + window_s + 3.0, rate=rate, seed=SEED)
     with SimBoard(elf, "gy521+gy271", simulation=simulation, harness=_need(HARNESS, "make sim"),
-                  flash_size=flash_size(elf)) as board:  # fmt: skip
+                  flash_size=flash_size_for(elf)) as board:  # fmt: skip
         board.wait_line(b"$LBCAP")
         board.command(f"$LBRATE,{rate:.2f}", b"$LBOK")
         board.command(f"$LBOUT,{output_rate(rate)}", b"$LBOK")
@@ -248,7 +235,7 @@ def run_sketch(sketch: str, seconds: float = 3.0) -> dict[str, Any]:
     """An example sketch in its own mode for `seconds`: the harness's summary (its peak stack)."""
     elf = _need(FIRMWARE / sketch / f"{sketch}.ino.elf", "tools/firmware.sh --allow-oversize " + sketch)
     simulation = twin.simulate(SCENARIO, seconds + 1.0, rate=200.0, seed=SEED)
-    with SimBoard(elf, "gy521+gy271", simulation=simulation, harness=HARNESS, flash_size=flash_size(elf)) as board:
+    with SimBoard(elf, "gy521+gy271", simulation=simulation, harness=HARNESS, flash_size=flash_size_for(elf)) as board:
         board.run(seconds)
         return board.stop()
 

@@ -90,25 +90,31 @@ uint8_t LabanMpu6050SampleRateDivider(const LabanMpu6050Dlpf dlpf, const float r
     return (uint8_t)(divider + 0.5f);
 }
 
+/* The datasheet's sensitivities (product specification rev. 3.4, 6.1 and 6.2), once:
+ * each range's LSB per °/s and per g, for the tables below. */
+#define GYRO_SENSITIVITY(apply) apply(131.0f), apply(65.5f), apply(32.8f), apply(16.4f)
+#define ACCEL_SENSITIVITY(apply) apply(16384.0f), apply(8192.0f), apply(4096.0f), apply(2048.0f)
+#define AS_IS(lsb) (lsb)
+#define RADIANS_PER_SECOND_PER_COUNT(lsb) (LABAN_RADIANS_PER_DEGREE / (lsb))
+#define METRES_PER_SECOND2_PER_COUNT(lsb) (LABAN_STANDARD_GRAVITY / (lsb))
+
 float LabanMpu6050GyroSensitivity(const LabanMpu6050GyroRange range) {
-    static const float table[4] LABAN_FLASH = {131.0f, 65.5f, 32.8f, 16.4f};
+    static const float table[4] LABAN_FLASH = {GYRO_SENSITIVITY(AS_IS)};
     return LABAN_FLASH_FLOAT(&table[(unsigned)range & 0x03u]);
 }
 
 float LabanMpu6050AccelSensitivity(const LabanMpu6050AccelRange range) {
-    static const float table[4] LABAN_FLASH = {16384.0f, 8192.0f, 4096.0f, 2048.0f};
+    static const float table[4] LABAN_FLASH = {ACCEL_SENSITIVITY(AS_IS)};
     return LABAN_FLASH_FLOAT(&table[(unsigned)range & 0x03u]);
 }
 
 float LabanMpu6050GyroScale(const LabanMpu6050GyroRange range) {
-    static const float table[4] LABAN_FLASH = {LABAN_RADIANS_PER_DEGREE / 131.0f, LABAN_RADIANS_PER_DEGREE / 65.5f,
-                                               LABAN_RADIANS_PER_DEGREE / 32.8f, LABAN_RADIANS_PER_DEGREE / 16.4f};
+    static const float table[4] LABAN_FLASH = {GYRO_SENSITIVITY(RADIANS_PER_SECOND_PER_COUNT)};
     return LABAN_FLASH_FLOAT(&table[(unsigned)range & 0x03u]);
 }
 
 float LabanMpu6050AccelScale(const LabanMpu6050AccelRange range) {
-    static const float table[4] LABAN_FLASH = {LABAN_STANDARD_GRAVITY / 16384.0f, LABAN_STANDARD_GRAVITY / 8192.0f,
-                                               LABAN_STANDARD_GRAVITY / 4096.0f, LABAN_STANDARD_GRAVITY / 2048.0f};
+    static const float table[4] LABAN_FLASH = {ACCEL_SENSITIVITY(METRES_PER_SECOND2_PER_COUNT)};
     return LABAN_FLASH_FLOAT(&table[(unsigned)range & 0x03u]);
 }
 
@@ -132,8 +138,8 @@ static bool IsFullScale(const int16_t value) {
 
 LabanMpu6050Sample LabanMpu6050Convert(const LabanMpu6050Raw raw, const LabanMpu6050AccelRange accelRange,
                                        const LabanMpu6050GyroRange gyroRange) {
-    const float accelScale = LABAN_STANDARD_GRAVITY / LabanMpu6050AccelSensitivity(accelRange);
-    const float gyroScale = LABAN_RADIANS_PER_DEGREE / LabanMpu6050GyroSensitivity(gyroRange);
+    const float accelScale = LabanMpu6050AccelScale(accelRange);
+    const float gyroScale = LabanMpu6050GyroScale(gyroRange);
     LabanMpu6050Sample sample;
     sample.accelerometer = LabanVector3Make((float)raw.accel[0] * accelScale, (float)raw.accel[1] * accelScale,
                                             (float)raw.accel[2] * accelScale);

@@ -279,18 +279,3 @@ size_t LabanNumberFormatUint32(const uint32_t value, char *const out, const size
     return WriteDecimal(value, false, 0, out, capacity);
 }
 
-size_t LabanNumberFormatInt32(const int32_t value, char *const out, const size_t capacity) {
-    return WriteDecimal(value < 0 ? 0u - (uint32_t)value : (uint32_t)value, value < 0, 0, out, capacity);
-}
-
-size_t LabanNumberFormatHex8(const uint8_t value, char *const out, const size_t capacity) {
-    if (capacity < 3u) {
-        return Nothing(out, capacity);
-    }
-    for (uint8_t i = 0; i < 2; i++) {
-        const uint8_t nibble = (uint8_t)((i == 0 ? value >> 4 : value) & 0x0Fu);
-        out[i] = (char)(nibble < 10u ? '0' + nibble : 'A' - 10 + nibble);
-    }
-    out[2] = '\0';
-    return 2;
-}

@@ -40,8 +40,8 @@ extern "C" {
 #define LABAN_NUMBER_FIXED_MAX 12
 /** Decimals LabanNumberFormatFixed takes at most. */
 #define LABAN_NUMBER_DECIMALS_MAX 9
-/** Characters of an int32 at most ("-2147483648"). */
-#define LABAN_NUMBER_INT32_MAX 11
+/** Characters of a uint32 at most ("4294967295"). */
+#define LABAN_NUMBER_UINT32_MAX 10
 
 /** What reading a number found. */
 typedef enum {
@@ -74,14 +74,8 @@ bool LabanNumberParse(const char *text, size_t length, float *value);
  */
 size_t LabanNumberFormatFixed(float value, uint8_t decimals, char *out, size_t capacity);
 
-/** Decimal, '-' for negative values. */
-size_t LabanNumberFormatInt32(int32_t value, char *out, size_t capacity);
-
 /** Decimal. */
 size_t LabanNumberFormatUint32(uint32_t value, char *out, size_t capacity);
-
-/** Two upper-case hexadecimal digits ("0A"), as an NMEA checksum is written. */
-size_t LabanNumberFormatHex8(uint8_t value, char *out, size_t capacity);
 
 #ifdef __cplusplus
 }

@@ -29,9 +29,7 @@ static void Join(char fields[][40], const int count, const char *const ending, c
         memcpy(line + length, fields[i], size);
         length += size;
     }
-    char hex[3];
-    LabanNumberFormatHex8(Xor(line + 1, length - 1), hex, sizeof hex);
-    snprintf(line + length, LINE_SIZE - length, "*%s%s", hex, ending);
+    snprintf(line + length, LINE_SIZE - length, "*%02X%s", (unsigned)Xor(line + 1, length - 1), ending);
 }
 
 /* The line's fields for a set: version 2, or 1 (no gyroscope matrix). */

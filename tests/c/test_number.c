@@ -230,26 +230,17 @@ static void TestFixed(void) {
 }
 
 static void TestIntegers(void) {
-    char text[LABAN_NUMBER_INT32_MAX + 1];
-    CHECK(LabanNumberFormatInt32(0, text, sizeof text) == 1 && strcmp(text, "0") == 0);
-    CHECK(LabanNumberFormatInt32(-2147483647 - 1, text, sizeof text) == 11 && strcmp(text, "-2147483648") == 0);
-    CHECK(LabanNumberFormatInt32(2147483647, text, sizeof text) == 10 && strcmp(text, "2147483647") == 0);
-    CHECK(LabanNumberFormatInt32(-7, text, sizeof text) == 2 && strcmp(text, "-7") == 0);
+    char text[LABAN_NUMBER_UINT32_MAX + 1];
+    CHECK(LabanNumberFormatUint32(0u, text, sizeof text) == 1 && strcmp(text, "0") == 0);
     CHECK(LabanNumberFormatUint32(4294967295u, text, sizeof text) == 10 && strcmp(text, "4294967295") == 0);
     CHECK(LabanNumberFormatUint32(65536u, text, sizeof text) == 5 && strcmp(text, "65536") == 0);
     CHECK(LabanNumberFormatUint32(65535u, text, sizeof text) == 5 && strcmp(text, "65535") == 0);
-    CHECK(LabanNumberFormatHex8(0x00, text, sizeof text) == 2 && strcmp(text, "00") == 0);
-    CHECK(LabanNumberFormatHex8(0xAB, text, sizeof text) == 2 && strcmp(text, "AB") == 0);
-    CHECK(LabanNumberFormatHex8(0x5F, text, sizeof text) == 2 && strcmp(text, "5F") == 0);
-    CHECK(LabanNumberFormatHex8(0x5F, text, 2) == 0 && text[0] == '\0');
     CHECK(LabanNumberFormatUint32(123u, text, 3) == 0 && text[0] == '\0');
     CHECK(LabanNumberFormatUint32(123u, text, 4) == 3);
     LabanTestRandom random = {42};
     for (int i = 0; i < 100000; i++) {
         const int32_t value = (int32_t)(uint32_t)NextRandom(&random);
         char expected[16];
-        snprintf(expected, sizeof expected, "%ld", (long)value);
-        CHECK(LabanNumberFormatInt32(value, text, sizeof text) == strlen(expected) && strcmp(text, expected) == 0);
         snprintf(expected, sizeof expected, "%lu", (unsigned long)(uint32_t)value);
         CHECK(LabanNumberFormatUint32((uint32_t)value, text, sizeof text) == strlen(expected) &&
               strcmp(text, expected) == 0);

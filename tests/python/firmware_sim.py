@@ -5,7 +5,6 @@ checked against the protocol (docs/protocol.md) as they come."""
 from __future__ import annotations
 
 import functools
-import subprocess
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -14,6 +13,7 @@ import pytest
 from laban.firmware import Line, SimBoard
 from laban.firmware.protocol import Line as ProtocolLine
 from laban.firmware.protocol import SequenceCheck, parse_line, upload_chunks
+from laban.firmware.sim import UNO_FLASH, flash_size_for, program_size
 
 ROOT = Path(__file__).resolve().parents[2]
 HARNESS = ROOT / "build" / "sim" / "laban-board"
@@ -26,30 +26,20 @@ def require_built() -> None:
             pytest.fail(f"{path} is missing: run {target} (make test builds both)")
 
 
-#: The Uno's flash for a sketch (boards.txt uno.upload.maximum_size).
-UNO_FLASH = 32256
-
-
-def program_bytes(elf: Path) -> int:
-    """Flash the ELF takes: .text + .data (avr-size)."""
-    fields = subprocess.run(["avr-size", str(elf)], check=True, capture_output=True, text=True).stdout.split("\n")[1]
-    text, data = (int(value) for value in fields.split()[:2])
-    return text + data
-
-
 @functools.cache
 def flash_size() -> int | None:
     """None (the ATmega328P's 32 KB) when the firmware fits the Uno; otherwise the
     simulated part gets 128 KB of program memory so that the firmware's behaviour is
     still tested, and every run says that this build cannot run on an Uno."""
-    size = program_bytes(FIRMWARE)
-    if size <= UNO_FLASH:
+    chosen = flash_size_for(FIRMWARE)
+    if chosen is None:
         return None
+    size = program_size(FIRMWARE)[0]
     OVERSIZE_NOTES.append(
         f"{FIRMWARE.name} is {size} B, over the Uno's {UNO_FLASH} B: the firmware tests ran it on a simulated "
         "ATmega328P given 128 KB of flash (2 KB of SRAM as on the Uno); make firmware reports the overshoot"
     )
-    return 131072
+    return chosen
 
 
 #: What the run must tell at its end (conftest.py prints it in the summary).

@@ -12,10 +12,11 @@ from pathlib import Path
 
 import pytest
 
+from laban.firmware.sim import UNO_FLASH
+
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted(path.name for path in (ROOT / "examples").iterdir() if (path / f"{path.name}.ino").is_file())
-#: The Uno (boards.txt: uno.upload.maximum_size, the ATmega328P's SRAM).
-UNO_FLASH = 32256
+#: The ATmega328P's SRAM (the Uno's flash: laban.firmware.sim.UNO_FLASH).
 UNO_SRAM = 2048
 
 

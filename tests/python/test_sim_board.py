@@ -233,14 +233,15 @@ def test_a_crash_ends_the_run_with_its_place() -> None:
 
 
 def test_a_larger_flash_runs_the_same_program() -> None:
-    """--flash-size gives room to a development build; a program that fits runs as before
-    and a jump past 32 KB lands in erased flash (0xFFFF), not in a crash report at 0x8000."""
+    """--flash-size gives room to a development build; a program that fits runs as before,
+    and its jump past 32 KB runs on through erased flash (0xFFFF words) to the end of the
+    64 KB given, where the part has no more program memory: the crash is reported there,
+    not at 0x8000 as on the ATmega328P's own 32 KB."""
     with board(flash_size=65536) as b:
         b.wait_line(b"boot")
         b.send_line("z")
-        with pytest.raises(SimBoardError) as error:
+        with pytest.raises(SimBoardError, match=r"crashed at PC 0x10000"):
             b.wait_line(b"never", timeout=0.2)
-    assert "crashed at PC 0x8000" not in str(error.value)
 
 
 def test_a_program_that_stops_ends_the_run() -> None:

@@ -27,14 +27,9 @@ from numpy.typing import NDArray
 
 from ..twin.board import Simulation
 from .protocol import RawSample
-from .sim import SimBoard, SimBoardEndedError
+from .sim import LARGE_FLASH, UNO_FLASH, SimBoard, SimBoardEndedError, flash_size_for, program_size
 
-__all__ = ["UNO_FLASH", "SimBridge", "SimTruth", "find_firmware", "flash_size_for"]
-
-#: The Uno's flash for a sketch (boards.txt uno.upload.maximum_size).
-UNO_FLASH = 32256
-#: Program memory given to the simulated part for a build that does not fit the Uno.
-LARGE_FLASH = 131072
+__all__ = ["SimBridge", "SimTruth", "find_firmware", "flash_size_warned"]
 
 
 def find_firmware() -> Path:
@@ -52,23 +47,22 @@ def find_firmware() -> Path:
     )
 
 
-def flash_size_for(elf: Path) -> int | None:
-    """None (the ATmega328P's 32 KB) when the ELF fits the Uno; else 128 KB, with a
-    warning that such a build never runs on an Uno (avr-size measures .text + .data)."""
+def flash_size_warned(elf: Path) -> int | None:
+    """sim.flash_size_for, with a warning when the build does not fit the Uno (a
+    recording from it comes from a board that cannot exist), and room for any build
+    where avr-size is missing."""
     try:
-        output = subprocess.run(["avr-size", str(elf)], check=True, capture_output=True, text=True).stdout
-        text, data = (int(value) for value in output.split("\n")[1].split()[:2])
+        chosen = flash_size_for(elf)
     except (OSError, subprocess.CalledProcessError, ValueError, IndexError):
         return LARGE_FLASH  # not measurable here: room for any build
-    if text + data <= UNO_FLASH:
-        return None
-    warnings.warn(
-        f"{elf.name} is {text + data} B, over the Uno's {UNO_FLASH} B: simulated with 128 KB of flash "
-        "(it does not run on an Uno)",
-        UserWarning,
-        stacklevel=2,
-    )
-    return LARGE_FLASH
+    if chosen is not None:
+        warnings.warn(
+            f"{elf.name} is {program_size(elf)[0]} B, over the Uno's {UNO_FLASH} B: simulated with 128 KB of flash "
+            "(it does not run on an Uno)",
+            UserWarning,
+            stacklevel=2,
+        )
+    return chosen
 
 
 class SimTruth:

@@ -102,12 +102,12 @@ def open_port(
     path = port
     if port == "sim":
         from .. import twin
-        from .bridge import SimBridge, SimTruth, find_firmware, flash_size_for
+        from .bridge import SimBridge, SimTruth, find_firmware, flash_size_warned
         from .sim import SimBoard
 
         elf = Path(firmware) if firmware is not None else find_firmware()
         simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
-        board = SimBoard(elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_for(elf))
+        board = SimBoard(elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_warned(elf))
         bridge = SimBridge(board, mangle=mangle)
         truth = SimTruth(simulation)
         path = bridge.path

@@ -36,14 +36,38 @@ from ..twin.board import Simulation
 from .feed import DEFAULT_FREQUENCY_HZ, write_feed
 
 __all__ = [
+    "LARGE_FLASH",
     "SETUPS",
+    "UNO_FLASH",
     "Line",
     "SimBoard",
     "SimBoardEndedError",
     "SimBoardError",
     "SimBoardTimeoutError",
     "find_harness",
+    "flash_size_for",
+    "program_size",
 ]
+
+#: The Uno's flash for a sketch (boards.txt uno.upload.maximum_size).
+UNO_FLASH = 32256
+#: Program memory given to the simulated part for a build that does not fit the Uno
+#: (laban-board --flash-size; its 2 KB of SRAM stay the ATmega328P's).
+LARGE_FLASH = 131072
+
+
+def program_size(elf: str | Path) -> tuple[int, int]:
+    """(flash, static SRAM) of an AVR ELF in bytes: .text + .data, .data + .bss (avr-size)."""
+    output = subprocess.run(["avr-size", str(elf)], check=True, capture_output=True, text=True).stdout
+    text, data, bss = (int(value) for value in output.split("\n")[1].split()[:3])
+    return text + data, data + bss
+
+
+def flash_size_for(elf: str | Path) -> int | None:
+    """SimBoard's flash_size for an ELF: None (the ATmega328P's 32 KB) when it fits the
+    Uno, else LARGE_FLASH, so that a development build still runs (never on an Uno)."""
+    return None if program_size(elf)[0] <= UNO_FLASH else LARGE_FLASH
+
 
 #: The sensor set-ups laban-board knows (its --setup).
 SETUPS = ("gy521+gy271", "gy87", "qmc", "nomag", "nompu", "stuck", "da5883", "qmc5883p")

@@ -43,7 +43,8 @@ int main(void) {
         int16_t exponent = (int16_t)(Next() % 106) - 60;
         if (n % 4 != 0) exponent = (int16_t)(exponent / 8); /* calibration-sized, mostly */
         text[len++] = 'e';
-        char e[8]; LabanNumberFormatInt32(exponent, e, sizeof e);
+        char e[8]; e[0] = exponent < 0 ? '-' : '+';
+        LabanNumberFormatUint32((uint32_t)(exponent < 0 ? -exponent : exponent), e + 1, sizeof e - 1);
         memcpy(text + len, e, strlen(e)); len = (uint8_t)(len + strlen(e));
         float v = 0;
         uint8_t status = (uint8_t)LabanNumberRead(text, len, &v);
