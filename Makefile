@@ -235,10 +235,10 @@ test-targets: $(STAMPS)/apt
 	tools/check_targets.sh
 
 test-lint: $(STAMPS)/package
-	$(BIN)/ruff check python tests/python benchmarks sim
-	$(BIN)/ruff format --check python tests/python benchmarks sim
+	$(BIN)/ruff check python tests/python benchmarks sim tools
+	$(BIN)/ruff format --check python tests/python benchmarks sim tools
 	$(BIN)/mypy --config-file pyproject.toml -p laban
-	$(BIN)/mypy --config-file pyproject.toml sim/avr_bench.py benchmarks/firmware.py
+	$(BIN)/mypy --config-file pyproject.toml sim/avr_bench.py benchmarks/firmware.py tools/draw_wiring.py
 
 test-python: $(STAMPS)/package sim $(FIRMWARE_ELF)
 	$(BIN)/python -m pytest
