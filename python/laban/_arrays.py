@@ -57,10 +57,13 @@ def byte_rows(name: str, values: ArrayLike, width: int, layout: str) -> tuple[ND
 
 
 def finite_scalar(name: str, value: float, unit: str, *, minimum: float | None = None) -> float:
-    """A finite Python float, optionally at least `minimum`."""
+    """A Python float finite in float32 (the C core's type: |x| <= 3.4e38), optionally at
+    least `minimum`."""
     number = float(value)
-    if not np.isfinite(number):
-        raise ValueError(f"{name} must be a finite number ({unit}), got {value!r}")
+    if not np.isfinite(number) or abs(number) > float(np.finfo(np.float32).max):
+        raise ValueError(
+            f"{name} must be a finite number within ±3.4e38 (the C core's float32) ({unit}), got {value!r}"
+        )
     if minimum is not None and number < minimum:
         raise ValueError(f"{name} must be at least {minimum} ({unit}), got {value!r}")
     return number

@@ -5,11 +5,16 @@
 - Fusion's example (xioTechnologies/Fusion, MIT): CSV in s, °/s, g, µT.
 - sunsided/sensor-fusion set 1 (EUPL-1.2): MPU6050 + HMC5883L, MATLAB v7.3 (HDF5),
   in g, °/s and gauss, with the accelerometer and gyroscope X axes flipped.
+
+Every importer checks its log as the reader does (`laban.logfile.check_log`) before
+returning it, so nothing is written that `read_log` would refuse. Rows dropped (time
+not increasing, a cut-off last line) are counted in a warning.
 """
 
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +23,7 @@ from numpy.typing import NDArray
 
 from .earth import MICROTESLA_PER_GAUSS, STANDARD_GRAVITY
 from .geometry import enu_to_nwu
-from .logfile import Log, LogError
+from .logfile import Log, LogError, LogWarning, check_log, read_input
 
 FloatArray = NDArray[np.float64]
 
@@ -32,17 +37,22 @@ def import_broad(path: str | Path) -> Log:
     """One BROAD trial (.mat) as a log with truth; the ``movement`` column marks the
     samples the benchmark's errors count."""
     from scipy.io import loadmat
+    from scipy.io.matlab import MatReadError
 
     path = Path(path)
     _require_file(path, "a BROAD trial .mat file")
     try:
         data = loadmat(path)
-    except (ValueError, OSError, NotImplementedError) as error:
-        raise LogError(f"{path}: not a readable MATLAB v5 file ({error})") from error
+    except (ValueError, OSError, NotImplementedError, MatReadError) as error:
+        raise LogError(
+            f"{path}: not a readable MATLAB v5 file ({error}); is it empty or cut short? download the trial again"
+        ) from error
     missing = [k for k in ("imu_acc", "imu_gyr", "imu_mag", "opt_quat", "sampling_rate") if k not in data]
     if missing:
         raise LogError(f"{path}: not a BROAD trial, missing {', '.join(missing)}")
-    rate = float(np.asarray(data["sampling_rate"]).ravel()[0])
+    rate = float(np.asarray(data["sampling_rate"], dtype=float).ravel()[0])
+    if not (np.isfinite(rate) and rate > 0):
+        raise LogError(f"{path}: sampling_rate is {rate}, not a positive rate in Hz")
     acc = np.asarray(data["imu_acc"], dtype=float)
     count = len(acc)
     quat_enu = np.asarray(data["opt_quat"], dtype=float)
@@ -65,15 +75,20 @@ def import_broad(path: str | Path) -> Log:
         info = json.loads(trials.read_text()).get("trials", {}).get(trial, {})
         if "description" in info:
             meta["description"] = str(info["description"]).replace("\n", " ")
-    return Log(
-        t=np.arange(count) / rate,
-        acc=acc,
-        gyr=np.asarray(data["imu_gyr"], dtype=float),
-        mag=np.asarray(data["imu_mag"], dtype=float),
-        truth=truth,
-        extra={"movement": movement},
-        meta=meta,
-    )
+    try:
+        log = Log(
+            t=np.arange(count) / rate,
+            acc=acc,
+            gyr=np.asarray(data["imu_gyr"], dtype=float),
+            mag=np.asarray(data["imu_mag"], dtype=float),
+            truth=truth,
+            extra={"movement": movement},
+            meta=meta,
+        )
+    except ValueError as error:
+        raise LogError(f"{path}: not a BROAD trial: {error}") from error
+    check_log(log, f"{path}: not imported")
+    return log
 
 
 FUSION_COLUMNS = (
@@ -92,16 +107,39 @@ FUSION_COLUMNS = (
 
 def import_fusion_csv(path: str | Path) -> Log:
     """Fusion's example CSV (time s, gyro °/s, accel g, mag µT) as a log."""
+    import io
+
     path = Path(path)
     _require_file(path, "a Fusion sensor_data.csv")
-    frame = pd.read_csv(path)
+    data = read_input(path, "Fusion sensor_data.csv")
+    if data and not data.endswith(b"\n"):
+        cut = data.rfind(b"\n") + 1
+        line = data[:cut].count(b"\n") + 1
+        warnings.warn(
+            f"{path}:{line}: the last line is cut off (no end of line); it was dropped",
+            LogWarning,
+            stacklevel=2,
+        )
+        data = data[:cut]
+    try:
+        frame = pd.read_csv(io.BytesIO(data), dtype=float, skip_blank_lines=True)
+    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
+        raise LogError(f"{path}: not a Fusion CSV of numbers ({error}); fix or delete the damaged row") from error
     columns = [c.strip() for c in frame.columns]
     if tuple(columns) != FUSION_COLUMNS:
         raise LogError(f"{path}: the header must be {', '.join(FUSION_COLUMNS)}; found {', '.join(columns)}")
     values = frame.to_numpy(dtype=float)
-    t, keep = _increasing(values[:, 0])
+    short = np.flatnonzero(~np.all(np.isfinite(values), axis=1))
+    if short.size:
+        raise LogError(
+            f"{path}:{int(short[0]) + 2}: a field is missing or not a finite number (the row needs "
+            f"{len(FUSION_COLUMNS)}); fix or delete that row"
+        )
+    if len(values) < 2:
+        raise LogError(f"{path}: {len(values)} data rows; a recording needs at least 2")
+    t, keep = _increasing(values[:, 0], path)
     values = values[keep]
-    return Log(
+    log = Log(
         t=t,
         gyr=np.radians(values[:, 1:4]),
         acc=values[:, 4:7] * STANDARD_GRAVITY,
@@ -113,12 +151,24 @@ def import_fusion_csv(path: str | Path) -> Log:
             "licence": "MIT",
         },
     )
+    check_log(log, f"{path}: not imported")
+    return log
 
 
-def _increasing(t: FloatArray) -> tuple[FloatArray, NDArray[np.bool_]]:
-    """Keeps the samples whose time increases (drops repeated or backwards stamps)."""
+def _increasing(t: FloatArray, source: Path) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Keeps the samples whose time increases (drops repeated or backwards stamps, with a
+    warning that counts them)."""
     keep = np.ones(len(t), dtype=bool)
     keep[1:] = t[1:] > np.maximum.accumulate(t)[:-1]
+    dropped = int(np.count_nonzero(~keep))
+    if dropped:
+        first = int(np.flatnonzero(~keep)[0])
+        warnings.warn(
+            f"{source}: {dropped} of {len(t)} samples dropped because their time does not increase "
+            f"(the first: sample {first}, t = {t[first]:g} s after {t[first - 1]:g} s)",
+            LogWarning,
+            stacklevel=3,
+        )
     return t[keep], keep
 
 
@@ -154,7 +204,7 @@ def import_sunsided(directory: str | Path) -> Log:
     compass = _read_buffer(directory / "hmc5883l_compass.mat", "compassBuffer", 4)
     if accel.shape != gyro.shape or not np.array_equal(accel[0], gyro[0]):
         raise LogError(f"{directory}: accelerometer and gyroscope time stamps differ; the set stores them together")
-    t, keep = _increasing(accel[0])
+    t, keep = _increasing(accel[0], directory)
     acc = accel[1:, keep].T * STANDARD_GRAVITY
     gyr = np.radians(gyro[1:, keep].T)
     acc[:, 0] *= -1.0
@@ -173,7 +223,7 @@ def import_sunsided(directory: str | Path) -> Log:
     order = np.flatnonzero(inside)
     mag[rows[order]] = compass[1:, order].T * MICROTESLA_PER_GAUSS
     placed = len(np.unique(rows[order]))
-    return Log(
+    log = Log(
         t=t - t[0],
         acc=acc,
         gyr=gyr,
@@ -192,3 +242,5 @@ def import_sunsided(directory: str | Path) -> Log:
             "mag_samples": f"{placed} of {len(mag_t)} placed on rows",
         },
     )
+    check_log(log, f"{directory}: not imported")
+    return log

@@ -71,7 +71,15 @@ def kalman2(
     covariance0 = np.asarray(p0, dtype=np.float64)
     if covariance0.shape != (2, 2) or not np.all(np.isfinite(covariance0)):
         raise ValueError(f"p0 must be a finite 2×2 covariance, got {p0!r}")
-    (p11, p12), (p21, p22) = covariance0.tolist()
+    if not np.allclose(covariance0, covariance0.T) or np.any(np.linalg.eigvalsh(covariance0) < 0):
+        raise ValueError(
+            f"p0 must be a covariance: symmetric and positive semi-definite (variances >= 0), got {p0!r}; "
+            "start from e.g. ((1, 0), (0, 1))"
+        )
+    p11, p12, p21, p22 = (
+        _arrays.finite_scalar(f"p0[{i // 2}][{i % 2}]", value, "state units²")
+        for i, value in enumerate(covariance0.ravel())
+    )
 
     state = np.empty((count, 2), dtype=np.float32)
     covariance = np.empty((count, 4), dtype=np.float32)

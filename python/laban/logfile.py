@@ -18,6 +18,12 @@ optional truth ``true_qw true_qx true_qy true_qz`` (body → NWU), optional esti
 (``temp`` in °C, ``movement``). Reading checks everything and names file, line and
 column of the first problem; a truncated last line is reported and dropped, and
 every complete row before it is kept.
+
+Values: every cell is a finite number or empty (empty only where a column may lack a
+value: magnetometer, truth, estimates, extra columns). ``nan``, ``inf`` and a sensor
+value beyond `SAMPLE_LIMITS` (twice the widest full scale of the chips Laban reads: no
+sensor measured it) are refused, by file, line and column, in every command. The
+writer checks the same rules first, so no tool writes a log the reader refuses.
 """
 
 from __future__ import annotations
@@ -65,6 +71,16 @@ _UNIT_ALIASES = {
 }
 
 FloatArray = NDArray[np.float64]
+
+#: Largest magnitude a sample may have, by column group: twice the widest full scale
+#: of the chips Laban reads (MPU6050 ±16 g and ±2000 °/s; phone magnetometers
+#: ±4900 µT, the HMC5883L ±810 µT). A value beyond it was not measured by any sensor:
+#: a unit mistake or a damaged file.
+SAMPLE_LIMITS: dict[tuple[str, ...], tuple[float, str]] = {
+    ACCEL: (2 * 16 * 9.80665, "m/s² (32 g)"),
+    GYRO: (2 * np.radians(2000.0), "rad/s (4000 °/s)"),
+    MAG: (5000.0, "µT"),
+}
 
 
 class LogError(ValueError):
@@ -153,9 +169,74 @@ def _parse_value(text: str) -> object:
     return text
 
 
+def _limit(column: str) -> tuple[float, str] | None:
+    for group, limit in SAMPLE_LIMITS.items():
+        if column in group:
+            return limit
+    return None
+
+
+def _first_bad_value(columns: dict[str, NDArray[np.floating]]) -> tuple[int, str] | None:
+    """The first row with a value the format refuses, and what is wrong with it.
+
+    t, ax..az and gx..gz must be finite; other columns finite or NaN (no value);
+    sensor values within `SAMPLE_LIMITS`."""
+    first: tuple[int, str] | None = None
+    for column, raw in columns.items():
+        values = np.asarray(raw, dtype=np.float64)
+        limit = _limit(column)
+        bad = np.isinf(values)
+        if column in (TIME, *ACCEL, *GYRO):
+            bad |= np.isnan(values)
+        if limit is not None:
+            bad |= np.abs(values) > limit[0]
+        if not bad.any():
+            continue
+        row = int(np.flatnonzero(bad)[0])
+        if first is not None and row >= first[0]:
+            continue
+        value = float(values[row])
+        if np.isnan(value):
+            reason = f"column {column} is empty or NaN; every row needs t, ax..az and gx..gz"
+        elif np.isinf(value):
+            reason = f"column {column} is {value}, not a finite number; fix or delete that row"
+        else:
+            assert limit is not None
+            reason = (
+                f"column {column} is {value:g}, beyond ±{limit[0]:.4g} {limit[1]} that no sensor measures "
+                "(a unit mistake or a damaged row); fix or delete that row"
+            )
+        first = (row, reason)
+    return first
+
+
+def check_log(log: Log, where: str) -> None:
+    """Refuses a log with a value the reader would refuse (see the module docstring).
+
+    Args:
+        log: the log to check.
+        where: what to name in the message (the file it came from or goes to).
+
+    Raises:
+        LogError: names the sample (index and time, s), the column and the fix.
+    """
+    problem = _first_bad_value(log.columns())
+    if problem is not None:
+        row, reason = problem
+        raise LogError(f"{where}: sample {row} (t = {float(log.t[row]):g} s): {reason}")
+
+
 def write_log(path: str | Path, log: Log) -> None:
     """Writes a log. Sensor and estimate columns are written with float32 precision
-    (the C core's), time with float64; empty cells for NaN in optional columns."""
+    (the C core's), time with float64; empty cells for NaN in optional columns.
+
+    The values are checked first (`check_log`) and the file is written through a
+    temporary file (`laban.outputs.atomic_write`): a log the reader would refuse is
+    never written, and a failure leaves an existing file as it was."""
+    from .outputs import atomic_write
+
+    path = Path(path)
+    check_log(log, f"{path}: not written")
     columns = log.columns()
     units = " ".join(f"{name}={UNITS[name]}" for name in columns if name in UNITS)
     lines = [f"# {MAGIC}", f"# format: {FORMAT_VERSION}", f"# units: {units}"]
@@ -172,8 +253,7 @@ def write_log(path: str | Path, log: Log) -> None:
             for name, v in columns.items()
         }
     )
-    path = Path(path)
-    with path.open("w", encoding="utf-8", newline="\n") as handle:
+    with atomic_write(path) as handle:
         handle.write("\n".join(lines) + "\n")
         frame.to_csv(handle, index=False, na_rep="", lineterminator="\n")
 
@@ -286,20 +366,35 @@ def _first_bad_cell(name: str, body: bytes, first_line: int, columns: list[str])
             if text == "":
                 continue
             try:
-                float(text)
+                value = float(text)
             except ValueError:
                 return f"{name}:{first_line + index}: column {column}: {text!r} is not a number; fix or delete that row"
+            if not np.isfinite(value):
+                return (
+                    f"{name}:{first_line + index}: column {column}: {text!r} is not a finite number; leave the "
+                    "cell empty where there is no value (magnetometer, truth), else fix or delete that row"
+                )
     return f"{name}: a cell could not be read as a number"
+
+
+def read_input(path: Path, kind: str) -> bytes:
+    """The bytes of an input file; refuses a missing file, a folder, a device or a pipe
+    (reading /dev/zero would never end) and one that cannot be read, naming it."""
+    if not path.exists():
+        raise LogError(f"{path}: no such file (expected a {kind})")
+    if not path.is_file():
+        raise LogError(f"{path}: not a regular file (a folder, a device or a pipe); give a {kind} file")
+    try:
+        return path.read_bytes()
+    except OSError as error:
+        raise LogError(f"{path}: cannot be read ({error.strerror}); check its permissions") from error
 
 
 def read_log(path: str | Path) -> Log:
     """Reads and checks a Laban log (see the module docstring)."""
     path = Path(path)
     name = str(path)
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError as error:
-        raise LogError(f"{name}: no such file") from error
+    data = read_input(path, "log")
     header = _read_header(name, data)
     _check_columns(name, header)
     columns = header.columns
@@ -348,13 +443,10 @@ def read_log(path: str | Path) -> Log:
         raise LogError(_first_bad_cell(name, body, first_line, columns)) from error
 
     row_lines = first_line + np.flatnonzero(~blank)
-    for column in (TIME, *ACCEL, *GYRO):
-        missing = np.isnan(frame[column].to_numpy())
-        if missing.any():
-            row = int(np.flatnonzero(missing)[0])
-            raise LogError(
-                f"{name}:{row_lines[row]}: column {column} is empty or NaN; every row needs t, ax..az and gx..gz"
-            )
+    problem = _first_bad_value({column: frame[column].to_numpy() for column in columns})
+    if problem is not None:
+        row, reason = problem
+        raise LogError(f"{name}:{row_lines[row]}: {reason}")
     t = frame[TIME].to_numpy()
     steps = np.diff(t)
     if steps.size and not np.all(steps > 0):

@@ -129,10 +129,20 @@ def plot_magnetometer(log: Log, calibrated: NDArray[np.float64] | None = None, f
 
 
 def save(figure: Figure, path: str | Path) -> Path:
-    """Writes a figure (format from the suffix: .png, .svg, .pdf) and closes it."""
+    """Writes a figure (format from the suffix: .png, .svg, .pdf) through a temporary
+    file (`laban.outputs.atomic_write`) and closes it."""
+    from .outputs import OutputError, atomic_write
+
     path = Path(path)
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
+    kind = path.suffix.lower().lstrip(".")
+    supported = figure.canvas.get_supported_filetypes()
+    try:
+        if kind not in supported:
+            raise OutputError(f"{path}: cannot draw a .{kind} file; name it .png, .svg or .pdf")
+        with atomic_write(path, binary=True) as handle:
+            figure.savefig(handle, dpi=120, format=kind)
+    finally:
+        plt.close(figure)
     return path
 
 

@@ -82,11 +82,15 @@ def run_estimator(
     *,
     calibration: Calibration | None = None,
     declination: float = 0.0,
+    force: bool = False,
 ) -> tuple[Log, Estimate]:
-    """The log after `calibration` (if any), and one estimator's output over it."""
+    """The log after `calibration` (if any; `force`: even on a log whose metadata says it
+    is calibrated, see `Calibration.apply`), and one estimator's output over it."""
+    if not np.isfinite(declination):
+        raise ValueError(f"the declination must be a finite number of degrees, got {declination}")
     source = log
     if calibration is not None:
-        source = calibration.apply(log)
+        source = calibration.apply(log, force=force)
     elif log.meta.get("calibrated") in (None, "", "none"):
         warnings.warn(
             "the log is not calibrated: pass --cal CAL.json (from `laban calibrate`) for headings you can trust",
@@ -96,6 +100,13 @@ def run_estimator(
     if source.mag is None:
         warnings.warn(
             "the log has no magnetometer columns: heading runs on the gyroscope alone", LogWarning, stacklevel=2
+        )
+    elif not np.isfinite(source.mag).any():
+        warnings.warn(
+            "the log's magnetometer columns are all empty: heading runs on the gyroscope alone "
+            "(was the magnetometer connected? `laban record` names a missing one)",
+            LogWarning,
+            stacklevel=2,
         )
     result = estimate(
         source.gyr,
@@ -114,10 +125,11 @@ def replay(
     *,
     calibration: Calibration | None = None,
     declination: Declination | None = None,
+    force: bool = False,
 ) -> Log:
     """`log` with an estimator's output in its estimate columns (and its metadata noted)."""
     chosen = declination if declination is not None else declination_for(log)
-    source, result = run_estimator(log, filter, calibration=calibration, declination=chosen.degrees)
+    source, result = run_estimator(log, filter, calibration=calibration, declination=chosen.degrees, force=force)
     meta = dict(source.meta)
     meta.update(estimator=filter, declination_deg=chosen.degrees, declination_source=chosen.source)
     return dataclasses.replace(source, quaternion=result.quaternions, euler=result.euler, meta=meta)

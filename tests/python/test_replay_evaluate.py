@@ -64,7 +64,7 @@ def test_declination_sources(tour: Path):
 
 def test_evaluate_a_log_prints_each_estimator_and_writes_json_and_plot(tour: Path, tmp_path: Path):
     report, plot = tmp_path / "e.json", tmp_path / "e.png"
-    result = run("evaluate", str(tour), "--json", str(report), "--plot", str(plot))
+    result = run("evaluate", str(tour), "-o", str(report), "--plot", str(plot))
     assert result.exit_code == 0, result.output
     for name in ("seed", "laban", "smooth"):
         assert name in result.output

@@ -304,7 +304,7 @@ def test_command_refuses_to_overwrite_an_input(synthetic):
     before = target.read_bytes()
     result = CliRunner().invoke(main, ["import", "tyrex", str(synthetic.folder), "-o", str(target)])
     assert result.exit_code == 1
-    assert "one of the import's inputs" in result.output
+    assert "this output is the input" in result.output and "choose another output name" in result.output
     assert target.read_bytes() == before
 
 

@@ -116,18 +116,48 @@ class Calibration:
         }
 
     def write(self, path: str | Path) -> Path:
-        path = Path(path)
+        """Writes the JSON file through a temporary file (`laban.outputs.atomic_write`)."""
+        from ..outputs import write_text
+
         stamped = replace(self, created=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"))
-        path.write_text(json.dumps(stamped.to_dict(), indent=2, default=_json_default) + "\n")
-        return path
+        return write_text(path, json.dumps(stamped.to_dict(), indent=2, default=_json_default) + "\n")
+
+    def check(self, where: str) -> None:
+        """Refuses numbers that cannot be a calibration, by the firmware's own rules (the C
+        core's `$LBCAL` parser, LabanCalText.h: offsets within the sensors' full scale,
+        matrices with a diagonal in [0.5, 2], off-diagonal terms within ±0.5 and a
+        determinant in [1/8, 8]: no zeros, no mirror such as −I, nothing huge), and a
+        soft-iron matrix that is not symmetric.
+
+        Raises:
+            CalibrationError: names `where`, the value at fault and what to do.
+        """
+        if self.soft_iron is not None and not np.allclose(self.soft_iron, self.soft_iron.T, rtol=1e-6, atol=1e-9):
+            raise CalibrationError(
+                f"{where}: soft_iron is not symmetric ({self.soft_iron.tolist()}); "
+                "recalibrate with `laban calibrate mag`"
+            )
+        try:
+            Calibration.from_upload_line(self.upload_line())
+        except CalibrationError as error:
+            raise CalibrationError(
+                f"{where}: these numbers cannot be a calibration: {error}; recalibrate with `laban calibrate`"
+            ) from error
 
     @classmethod
     def read(cls, path: str | Path) -> Calibration:
+        from ..logfile import LogError, read_input
+
         path = Path(path)
         try:
-            data = json.loads(path.read_text())
-        except FileNotFoundError as error:
-            raise CalibrationError(f"{path}: no such calibration file") from error
+            data = json.loads(read_input(path, "calibration (CAL.json)").decode("utf-8"))
+        except LogError as error:
+            raise CalibrationError(str(error)) from error
+        except UnicodeDecodeError as error:
+            raise CalibrationError(
+                f"{path}: not a calibration file (not text: an image or another binary file?); "
+                "give the CAL.json that `laban calibrate` wrote"
+            ) from error
         except json.JSONDecodeError as error:
             raise CalibrationError(f"{path}: not JSON ({error}); was it edited by hand?") from error
         if not isinstance(data, dict) or data.get("format") != FORMAT:
@@ -160,6 +190,12 @@ class Calibration:
             raise CalibrationError(f"{path}: accel_offset and accel_matrix come together")
         if (calibration.hard_iron is None) != (calibration.soft_iron is None):
             raise CalibrationError(f"{path}: hard_iron and soft_iron come together")
+        for key in ("declination_deg", "inclination_deg", "field_ut", "gravity_ms2"):
+            value = getattr(calibration, key)
+            if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))
+                                      or not np.isfinite(value)):  # fmt: skip
+                raise CalibrationError(f"{path}: {key} must be a finite number or null, got {value!r}")
+        calibration.check(name)
         return calibration
 
     def merged(self, newer: Calibration) -> Calibration:
@@ -175,8 +211,28 @@ class Calibration:
         return out
 
     # --- applying ------------------------------------------------------------------
-    def apply(self, log: Log, name: str = "calibration") -> Log:
-        """A copy of the log with every calibrated sensor corrected (by the C core)."""
+    def apply(self, log: Log, name: str = "calibration", *, force: bool = False) -> Log:
+        """A copy of the log with every calibrated sensor corrected (by the C core).
+
+        Raises:
+            CalibrationError: the numbers cannot be a calibration (`check`), or the log's
+                metadata says a sensor this calibration corrects is calibrated already
+                (unless `force`): correcting twice gives wrong headings, silently.
+        """
+        self.check(name)
+        done = {part.split("+")[0] for part in str(log.meta.get("calibrated", "")).split(",")} - {"", "none", "nothing"}
+        parts = {
+            "gyro": self.gyro_bias is not None or self.gyro_matrix is not None,
+            "accel": self.accel_offset is not None,
+            "mag": self.hard_iron is not None,
+        }
+        twice = sorted(done & {part for part, present in parts.items() if present})
+        if twice and not force:
+            by = log.meta.get("calibration")
+            raise CalibrationError(
+                f"the log is already calibrated ({', '.join(twice)}{f' by {by}' if by else ''}): applying {name} "
+                "would correct it twice; use the raw log, or force it (--force) if the metadata is wrong"
+            )
         applied = []
         gyr, acc, mag = log.gyr, log.acc, log.mag
         if self.gyro_bias is not None or self.gyro_matrix is not None:

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import click
 
-from .common import friendly_errors, main, with_place
+from .common import finite, friendly_errors, main, output_option, require_whole_place, with_place
 
 
 @main.group()
@@ -26,40 +27,45 @@ def calibrate() -> None:
     """
 
 
+def _outputs(log_file: Path, output: Path | None) -> tuple[Path, Path, Path]:
+    """CAL.json (default LOG.cal.json), CAL.h and CAL.txt beside it."""
+    output = output if output is not None else log_file.with_suffix(".cal.json")
+    stem = output.name.removesuffix(".json")
+    return output, output.with_name(stem + ".h"), output.with_name(stem + ".txt")
+
+
 def _calibrate(
     sensors: tuple[str, ...],
     log_file: Path,
     output: Path | None,
-    latitude: float | None,
-    longitude: float | None,
-    altitude_km: float | None,
-    date: str | None,
-    field_ut: float | None,
-    method: str,
-    plot_file: Path | None,
+    latitude: float | None = None,
+    longitude: float | None = None,
+    altitude_km: float | None = None,
+    date: str | None = None,
+    field_ut: float | None = None,
+    method: str = "ellipsoid",
+    plot_file: Path | None = None,
 ) -> None:
-    from ..calibration import Calibration, CalibrationError, calibrate_log, report, resolve_place
+    from ..calibration import Calibration, calibrate_log, report, resolve_place
     from ..logfile import read_log
+    from ..outputs import check_outputs, write_text
 
+    require_whole_place(latitude, longitude)
+    output, header, line = _outputs(log_file, output)
+    check_outputs([output, header, line, plot_file], [log_file])
     log = read_log(log_file)
     place = resolve_place(log, latitude, longitude, altitude_km, date, field_ut)
     result = calibrate_log(log, sensors, place, accel_method=method, source=log_file.name)
     click.echo(report(result))
-    output = output if output is not None else log_file.with_suffix(".cal.json")
     calibration = result.calibration
-    if output.exists():
+    if output.is_file():
         calibration = Calibration.read(output).merged(calibration)
         click.echo(f"updated {', '.join(sensors)} in {output}")
+    calibration.check(f"{output}: not written")  # the board's own rules, before anything is written
     calibration.write(output)
-    header = output.with_name(output.name.removesuffix(".json") + ".h")
-    header.write_text(calibration.c_header())
-    line = output.with_name(output.name.removesuffix(".json") + ".txt")
-    line.write_text(calibration.upload_line() + "\n")
+    write_text(header, calibration.c_header())
+    write_text(line, calibration.upload_line() + "\n")
     click.echo(f"wrote {output}, {header} and {line}")
-    try:  # the board's own parser, run here: say now what the board would refuse
-        Calibration.from_upload_line(calibration.upload_line())
-    except CalibrationError as error:
-        click.echo(f"warning: the board will refuse {line}: {error}", err=True)
     if plot_file is not None:
         if result.mag is None or log.mag is None:
             raise click.ClickException("--plot draws the magnetometer fit: calibrate mag (or all) to use it")
@@ -69,39 +75,42 @@ def _calibrate(
         click.echo(f"wrote {plots.save(figure, plot_file)}")
 
 
+field_option = click.option("--field-ut", **finite(1.0, 100.0), help="Local field strength, µT (instead of the WMM).")
+method_option = click.option(
+    "--method",
+    type=click.Choice(["ellipsoid", "six-position"]),
+    default="ellipsoid",
+    show_default=True,
+    help="Accelerometer method.",
+)
+plot_option = click.option(
+    "--plot",
+    "plot_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Magnetometer fit figure (PNG/SVG/PDF).",
+)
+
+
 def calibrate_command(sensors: tuple[str, ...], name: str, summary: str) -> None:
-    @calibrate.command(name=name, help=summary)
-    @click.argument("log_file", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-    @click.option(
-        "-o",
-        "--output",
-        type=click.Path(dir_okay=False, path_type=Path),
-        help="Calibration file (default LOG.cal.json).",
+    """`laban calibrate NAME`, with only the options that apply to `sensors`: the place
+    for the accelerometer (gravity) and the magnetometer (field), --field-ut and --plot
+    for the magnetometer, --method for the accelerometer."""
+
+    def command(log_file: Path, output: Path | None, **options: Any) -> None:
+        _calibrate(sensors, log_file, output, **options)
+
+    decorated: Any = friendly_errors(command)
+    if "mag" in sensors:
+        decorated = plot_option(field_option(decorated))
+    if "accel" in sensors:
+        decorated = method_option(decorated)
+    if "accel" in sensors or "mag" in sensors:
+        decorated = with_place("the log's place and date")(decorated)
+    decorated = output_option("Calibration file (default LOG.cal.json); CAL.h and CAL.txt are written beside it.")(
+        decorated
     )
-    @with_place
-    @click.option(
-        "--field-ut",
-        type=click.FloatRange(min=1.0, max=100.0),
-        help="Local field strength, µT (instead of the WMM).",
-    )
-    @click.option(
-        "--method",
-        type=click.Choice(["ellipsoid", "six-position"]),
-        default="ellipsoid",
-        show_default=True,
-        help="Accelerometer method.",
-    )
-    @click.option(
-        "--plot",
-        "plot_file",
-        type=click.Path(dir_okay=False, path_type=Path),
-        help="Magnetometer fit figure (PNG/SVG/PDF).",
-    )
-    @friendly_errors
-    def command(log_file: Path, output: Path | None, latitude: float | None, longitude: float | None,
-                altitude_km: float | None, date: str | None, field_ut: float | None, method: str,
-                plot_file: Path | None) -> None:  # fmt: skip
-        _calibrate(sensors, log_file, output, latitude, longitude, altitude_km, date, field_ut, method, plot_file)
+    decorated = click.argument("log_file", type=click.Path(exists=True, dir_okay=False, path_type=Path))(decorated)
+    calibrate.command(name=name, help=summary)(decorated)
 
 
 calibrate_command(

@@ -9,7 +9,7 @@ from typing import Any
 import click
 
 from ..estimators import FILTERS
-from .common import friendly_errors, main
+from .common import date_check, finite, friendly_errors, main, output_option, require_whole_place
 
 filter_choice = click.Choice(list(FILTERS))
 
@@ -17,16 +17,23 @@ filter_choice = click.Choice(list(FILTERS))
 def declination_options(command: Any) -> Any:
     for option in reversed(
         [
-            click.option("--declination", type=click.FloatRange(-180, 180), help="Declination, degrees east."),
-            click.option("--lat", "latitude", type=click.FloatRange(-90, 90), help="Latitude for the WMM, degrees."),
+            click.option("--declination", **finite(-180, 180), help="Declination, degrees east."),
+            click.option("--lat", "latitude", **finite(-90, 90), help="Latitude for the WMM, degrees (with --lon)."),
             click.option(
-                "--lon", "longitude", type=click.FloatRange(-180, 360), help="Longitude for the WMM, degrees."
+                "--lon", "longitude", **finite(-180, 360), help="Longitude for the WMM, degrees (with --lat)."
             ),
-            click.option("--date", "date", help="Date for the WMM, YYYY-MM-DD (default: the log's, else today)."),
+            click.option(
+                "--date", "date", **date_check, help="Date for the WMM, YYYY-MM-DD (default: the log's, else today)."
+            ),
         ]
     ):
         command = option(command)
     return command
+
+
+force_option = click.option(
+    "--force", is_flag=True, help="Apply --cal even to a log whose metadata says it is calibrated."
+)
 
 
 cal_option = click.option(
@@ -49,19 +56,21 @@ def _prepare(
     from ..logfile import read_log
     from ..replay import declination_for
 
-    log = read_log(log_file)
+    require_whole_place(latitude, longitude)
+    if declination is not None and latitude is not None:
+        raise click.UsageError("give either --declination or --lat/--lon, not both")
     calibration = Calibration.read(calibration_file) if calibration_file is not None else None
+    log = read_log(log_file)
     chosen = declination_for(log, declination, latitude, longitude, date, calibration)
     return log, calibration, chosen
 
 
 @main.command()
 @click.argument("log_file", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@click.option(
-    "-o", "--output", type=click.Path(dir_okay=False, path_type=Path), help="Output log (default LOG.FILTER.csv)."
-)
+@output_option("Output log (default LOG.FILTER.csv).")
 @click.option("--filter", "filter_name", type=filter_choice, default="laban", show_default=True, help="Estimator.")
 @cal_option
+@force_option
 @declination_options
 @friendly_errors
 def replay(
@@ -69,6 +78,7 @@ def replay(
     output: Path | None,
     filter_name: str,
     calibration_file: Path | None,
+    force: bool,
     declination: float | None,
     latitude: float | None,
     longitude: float | None,
@@ -86,11 +96,13 @@ def replay(
     calibration file's place or the log's), else magnetic.
     """
     from ..logfile import write_log
+    from ..outputs import check_output
     from ..replay import replay as replay_log
 
-    log, calibration, chosen = _prepare(log_file, calibration_file, declination, latitude, longitude, date)
-    result = replay_log(log, filter_name, calibration=calibration, declination=chosen)
     output = output if output is not None else log_file.with_name(f"{log_file.stem}.{filter_name}.csv")
+    check_output(output, [log_file, calibration_file])
+    log, calibration, chosen = _prepare(log_file, calibration_file, declination, latitude, longitude, date)
+    result = replay_log(log, filter_name, calibration=calibration, declination=chosen, force=force)
     write_log(output, result)
     click.echo(f"declination {chosen.degrees:+.3f}° ({chosen.source})")
     click.echo(f"wrote {output} ({len(result)} samples, filter {filter_name})")
@@ -106,10 +118,10 @@ def replay(
 )
 @click.option("--filter", "filters", type=filter_choice, multiple=True, help="Estimator (repeatable; default all).")
 @cal_option
+@force_option
 @declination_options
-@click.option(
-    "--json", "json_file", type=click.Path(dir_okay=False, path_type=Path), help="Also write the figures as JSON."
-)
+@click.option("--json", "as_json", is_flag=True, help="Print the figures as JSON (the table goes to stderr).")
+@output_option("Also write the figures as JSON to this file.")
 @click.option(
     "--plot",
     "plot_file",
@@ -122,11 +134,13 @@ def evaluate(
     broad_dir: Path | None,
     filters: tuple[str, ...],
     calibration_file: Path | None,
+    force: bool,
     declination: float | None,
     latitude: float | None,
     longitude: float | None,
     date: str | None,
-    json_file: Path | None,
+    as_json: bool,
+    output: Path | None,
     plot_file: Path | None,
 ) -> None:
     """Orientation error against ground truth: RMSE of the total, heading and
@@ -137,22 +151,41 @@ def evaluate(
     laban evaluate --broad DIR    every BROAD trial in DIR: per trial, per group, mean
 
     A log's `movement` column, when present, selects the samples that count.
+    --json prints the figures as JSON (as `laban declination --json` does), -o FILE
+    writes them to FILE.
     """
+    from ..outputs import check_outputs
+
     chosen_filters = filters or FILTERS
+    json_file = output
+
+    def say(text: str) -> None:
+        click.echo(text, err=as_json)
+
     if (log_file is None) == (broad_dir is None):
         raise click.UsageError("give either LOG_FILE or --broad DIR")
+    check_outputs([json_file, plot_file], [log_file, calibration_file, broad_dir])
     if broad_dir is not None:
+        given = [
+            name
+            for name, value in (("--cal", calibration_file), ("--declination", declination), ("--lat", latitude),
+                                ("--lon", longitude), ("--date", date))
+            if value is not None
+        ]  # fmt: skip
+        if given:
+            raise click.UsageError(
+                f"{', '.join(given)} cannot be used with --broad: BROAD's trials are calibrated by their authors "
+                "and scored on inclination and heading drift, without a declination; drop them"
+            )
         from ..evaluation.broad_run import evaluate_trials
 
         report = evaluate_trials(broad_dir, chosen_filters, progress=True)
-        click.echo(report.text())
+        say(report.text())
         payload: dict[str, Any] = report.as_json()
         if plot_file is not None:
             from .. import plots
 
-            click.echo(
-                f"wrote {plots.save(plots.plot_group_bars(report.groups, 'BROAD: mean RMSE per group'), plot_file)}"
-            )
+            say(f"wrote {plots.save(plots.plot_group_bars(report.groups, 'BROAD: mean RMSE per group'), plot_file)}")
     else:
         assert log_file is not None
         from ..evaluation.logs import log_errors
@@ -160,13 +193,15 @@ def evaluate(
         from ..replay import run_estimator
 
         log, calibration, chosen = _prepare(log_file, calibration_file, declination, latitude, longitude, date)
-        click.echo(f"declination {chosen.degrees:+.3f}° ({chosen.source})")
+        say(f"declination {chosen.degrees:+.3f}° ({chosen.source})")
         summaries = {}
         series = {}
         for name in chosen_filters:
-            _, result = run_estimator(log, name, calibration=calibration, declination=chosen.degrees)
+            _, result = run_estimator(log, name, calibration=calibration, declination=chosen.degrees, force=force)
             series[name], summaries[name] = log_errors(log, result.quaternions)
-        click.echo(table({log_file.name: summaries}, "log"))
+        say(table({log_file.name: summaries}, "log"))
+        scored = next(iter(summaries.values())).samples
+        say(f"scored {scored} of {len(log)} samples (the first second, the estimators' start-up, left out)")
         payload = {
             "log": str(log_file),
             "declination_deg": chosen.degrees,
@@ -176,7 +211,11 @@ def evaluate(
             from .. import plots
 
             figure = plots.plot_errors(log.t, series, f"{log_file.name}: error against truth")
-            click.echo(f"wrote {plots.save(figure, plot_file)}")
+            say(f"wrote {plots.save(figure, plot_file)}")
     if json_file is not None:
-        json_file.write_text(json.dumps(payload, indent=2) + "\n")
-        click.echo(f"wrote {json_file}")
+        from ..outputs import write_text
+
+        write_text(json_file, json.dumps(payload, indent=2) + "\n")
+        say(f"wrote {json_file}")
+    if as_json:
+        click.echo(json.dumps(payload, indent=2))

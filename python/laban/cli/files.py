@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from .common import friendly_errors, main
+from .common import friendly_errors, main, output_option
 
 
 @main.group(name="import")
@@ -16,7 +16,10 @@ def import_group() -> None:
 
 
 def _import_output(source: Path, output: Path | None) -> Path:
-    return output if output is not None else Path(source.stem + ".csv")
+    """The output (default NAME.csv here), refused before any work if it is the source."""
+    from ..outputs import check_output
+
+    return check_output(output if output is not None else Path(source.stem + ".csv"), [source])
 
 
 def _write_imported(log: Any, output: Path) -> None:
@@ -27,17 +30,12 @@ def _write_imported(log: Any, output: Path) -> None:
     click.echo(f"wrote {output} ({len(log)} samples, {log.rate_hz:.6g} Hz{extra})")
 
 
-output_option = click.option(
-    "-o",
-    "--output",
-    type=click.Path(dir_okay=False, path_type=Path),
-    help="Log file (default: NAME.csv here).",
-)
+import_output = output_option("Log file (default: NAME.csv here).")
 
 
 @import_group.command("broad")
 @click.argument("file", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@output_option
+@import_output
 @friendly_errors
 def import_broad(file: Path, output: Path | None) -> None:
     """A BROAD benchmark trial (.mat): IMU data with optical ground truth.
@@ -49,23 +47,25 @@ def import_broad(file: Path, output: Path | None) -> None:
     """
     from ..importers import import_broad as convert
 
-    _write_imported(convert(file), _import_output(file, output))
+    target = _import_output(file, output)
+    _write_imported(convert(file), target)
 
 
 @import_group.command("fusion-csv")
 @click.argument("file", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@output_option
+@import_output
 @friendly_errors
 def import_fusion(file: Path, output: Path | None) -> None:
     """Fusion's example CSV (time s, gyroscope °/s, accelerometer g, magnetometer µT)."""
     from ..importers import import_fusion_csv as convert
 
-    _write_imported(convert(file), _import_output(file, output))
+    target = _import_output(file, output)
+    _write_imported(convert(file), target)
 
 
 @import_group.command("sunsided")
 @click.argument("directory", type=click.Path(exists=True, file_okay=False, path_type=Path))
-@output_option
+@import_output
 @friendly_errors
 def import_sunsided(directory: Path, output: Path | None) -> None:
     """One motion folder of the sunsided/sensor-fusion MPU6050 + HMC5883L set 1.
@@ -77,7 +77,8 @@ def import_sunsided(directory: Path, output: Path | None) -> None:
     """
     from ..importers import import_sunsided as convert
 
-    _write_imported(convert(directory), _import_output(directory, output))
+    target = _import_output(directory, output)
+    _write_imported(convert(directory), target)
 
 
 def _time_offset(value: str) -> str | float:
@@ -91,7 +92,7 @@ def _time_offset(value: str) -> str | float:
 
 @import_group.command("tyrex")
 @click.argument("trial_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
-@output_option
+@import_output
 @click.option(
     "--qualisys",
     type=click.Path(exists=True, dir_okay=False, path_type=Path),
@@ -145,9 +146,10 @@ def import_tyrex(
     gyroscope.
     """
     from ..logfile import write_log
+    from ..outputs import check_output
     from ..tyrex import import_tyrex as convert
-    from ..tyrex import refuse_input_as_output
 
+    target = check_output(output if output is not None else Path(trial_dir.name + ".csv"), [trial_dir, qualisys])
     result = convert(
         trial_dir,
         qualisys=qualisys,
@@ -156,15 +158,14 @@ def import_tyrex(
         phone_calibration_only=phone_calibration,
         time_offset=_time_offset(time_offset),
     )
-    target = output if output is not None else Path(trial_dir.name + ".csv")
-    refuse_input_as_output(target, result.inputs)
+    check_output(target, result.inputs)
     write_log(target, result.log)
     click.echo(f"wrote {target}: {result.summary()}")
 
 
 @main.command()
 @click.argument("log_file", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path), help="Image file.")
+@output_option("Image file (.png, .svg, .pdf).", required=True)
 @click.option("--mag", is_flag=True, help="Magnetometer cloud in the XY, YZ and XZ planes instead of traces.")
 @friendly_errors
 def plot(log_file: Path, output: Path, mag: bool) -> None:
@@ -177,7 +178,9 @@ def plot(log_file: Path, output: Path, mag: bool) -> None:
     """
     from .. import plots
     from ..logfile import read_log
+    from ..outputs import check_output
 
+    check_output(output, [log_file])
     log = read_log(log_file)
     figure = plots.plot_magnetometer(log) if mag else plots.plot_traces(log)
     click.echo(f"wrote {plots.save(figure, output)}")
@@ -186,14 +189,21 @@ def plot(log_file: Path, output: Path, mag: bool) -> None:
 @main.command()
 @click.argument("calibration_file", type=click.Path(exists=True, dir_okay=False, path_type=Path))
 @click.argument("log_file", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path), help="Calibrated log.")
+@output_option("Calibrated log.", required=True)
+@click.option("--force", is_flag=True, help="Apply even to a log whose metadata says it is calibrated.")
 @friendly_errors
-def apply(calibration_file: Path, log_file: Path, output: Path) -> None:
+def apply(calibration_file: Path, log_file: Path, output: Path, force: bool) -> None:
     """Writes LOG with CAL.json applied: gyro bias removed, accelerometer and
-    magnetometer corrected (out = matrix (in - offset)), by the C core."""
+    magnetometer corrected (out = matrix (in - offset)), by the C core.
+
+    A log whose metadata says a sensor is calibrated already is refused (correcting
+    twice gives wrong headings) unless --force."""
     from ..calibration import Calibration
     from ..logfile import read_log, write_log
+    from ..outputs import check_output
 
-    calibrated = Calibration.read(calibration_file).apply(read_log(log_file), calibration_file.name)
+    check_output(output, [calibration_file, log_file])
+    calibration = Calibration.read(calibration_file)
+    calibrated = calibration.apply(read_log(log_file), calibration_file.name, force=force)
     write_log(output, calibrated)
     click.echo(f"wrote {output} ({calibrated.meta['calibrated']} calibrated)")

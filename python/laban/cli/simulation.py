@@ -10,7 +10,7 @@ import click
 
 from .. import __version__
 from ..twin.scenarios import SCENARIOS
-from .common import friendly_errors, main, with_place
+from .common import date_check, finite, friendly_errors, main, output_option, require_whole_place, with_place
 
 
 @main.command()
@@ -19,13 +19,15 @@ from .common import friendly_errors, main, with_place
 )
 @click.option("--seed", default=1, show_default=True, type=int, help="Seed of the motion and the board's errors.")
 @click.option(
-    "--out",
+    "-o",
+    "--output",
     "output",
     default=Path("out/demo"),
     show_default=True,
     type=click.Path(file_okay=False, path_type=Path),
     help="Directory for the plots.",
 )
+@click.option("--out", "output", hidden=True, type=click.Path(file_okay=False, path_type=Path))
 @friendly_errors
 def demo(duration: float, seed: int, output: Path) -> None:
     """Calibrates a simulated board and checks its attitude and compass against the truth.
@@ -37,7 +39,7 @@ def demo(duration: float, seed: int, output: Path) -> None:
     then prints the tour's roll, pitch and heading errors against the truth: the
     seed's one-shot formulas and the tilt-compensated heading, with and without the
     World Magnetic Model's declination, and the estimators seed, laban and smooth;
-    calibrated and uncalibrated. Plots go to --out.
+    calibrated and uncalibrated. Plots go to -o/--output.
     """
     from .. import demo as demo_module
 
@@ -47,11 +49,22 @@ def demo(duration: float, seed: int, output: Path) -> None:
 
 @main.command()
 @click.argument("scenario", type=click.Choice(list(SCENARIOS)))
-@click.option("--duration", required=True, type=click.FloatRange(min=0.1, max=3600), help="Seconds of motion.")
-@click.option("--rate", required=True, type=float, help="Output rate, Hz: 1000/n (1000, 500, 250, 200, 100...).")
-@click.option("--seed", required=True, type=int, help="Seed: same seed, same recording.")
-@with_place
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path), help="Log file.")
+@click.option("--duration", required=True, **finite(0.1, 3600), help="Seconds of motion.")
+@click.option(
+    "--rate",
+    required=True,
+    **finite(1.0 / 256 * 1000, 1000),
+    help="Output rate, Hz: 1000/n (1000, 500, 250, 200, 100...).",
+)
+@click.option("--seed", required=True, type=int, help="Seed of the motion and the noise: same seed, same recording.")
+@click.option(
+    "--board",
+    type=click.IntRange(min=0),
+    help="Board id: its offsets, scale, axes and iron are drawn from it, the same for every seed "
+    "(calibrate on one recording, check on another). Default: drawn from --seed.",
+)
+@with_place("Hanoi, 21.0285° N 105.8542° E")
+@output_option("Log file; LOG.truth.json is written beside it.", required=True)
 @click.option("--registers", type=click.Path(dir_okay=False, path_type=Path), help="Also write register bytes (.npz).")
 @click.option("--ideal", is_flag=True, help="A perfect board: no offsets, scale or iron errors (noise stays).")
 @friendly_errors
@@ -67,6 +80,7 @@ def simulate(
     output: Path,
     registers: Path | None,
     ideal: bool,
+    board: int | None,
 ) -> None:
     """Simulates the MPU6050 + HMC5883L board and writes a log with truth.
 
@@ -97,7 +111,13 @@ def simulate(
     field vector and declination.
     """
     from .. import twin
+    from ..outputs import check_outputs
+    from ..twin.board import sidecar_path
 
+    require_whole_place(latitude, longitude)
+    if ideal and board is not None:
+        raise click.UsageError("--ideal is a perfect board, --board a board with errors: give one of them")
+    check_outputs([output, sidecar_path(output), registers])
     default = twin.DEFAULT_PLACE
     kwargs: dict[str, Any] = {}
     if ideal:
@@ -114,6 +134,7 @@ def simulate(
         longitude=default[1] if longitude is None else longitude,
         altitude_km=default[2] if altitude_km is None else altitude_km,
         date=date,
+        board=board,
         **kwargs,
     )
     log_path, sidecar = simulation.write(output)
@@ -123,10 +144,10 @@ def simulate(
 
 
 @main.command()
-@click.option("--lat", "latitude", required=True, type=click.FloatRange(-90, 90), help="Latitude, degrees north.")
-@click.option("--lon", "longitude", required=True, type=click.FloatRange(-180, 360), help="Longitude, degrees east.")
-@click.option("--alt-km", "altitude_km", default=0.0, show_default=True, type=click.FloatRange(-1, 850))
-@click.option("--date", "date", help="Date YYYY-MM-DD or decimal year (default today).")
+@click.option("--lat", "latitude", required=True, **finite(-90, 90), help="Latitude, degrees north.")
+@click.option("--lon", "longitude", required=True, **finite(-180, 360), help="Longitude, degrees east.")
+@click.option("--alt-km", "altitude_km", default=0.0, show_default=True, **finite(-1, 850))
+@click.option("--date", "date", **date_check, help="Date YYYY-MM-DD or decimal year (default today).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON (declination_deg, inclination_deg, total_ut, ...).")
 @friendly_errors
 def declination(latitude: float, longitude: float, altitude_km: float, date: str | None, as_json: bool) -> None:

@@ -81,7 +81,7 @@ def _trial_from_file(path: Path, catalogue: Mapping[str, Any]) -> BroadTrial:
         raise ValueError(f"BROAD trial names start with their number, like 01_...; got {name!r} ({path})")
     try:
         contents = scipy.io.loadmat(path)
-    except (OSError, ValueError, NotImplementedError) as error:
+    except (OSError, ValueError, NotImplementedError, scipy.io.matlab.MatReadError) as error:
         raise ValueError(f"cannot read BROAD trial {path} as a MATLAB v5 file: {error}") from error
     gyroscope = _array(path, contents, "imu_gyr", 3, "rad/s")
     accelerometer = _array(path, contents, "imu_acc", 3, "m/s²")

@@ -9,9 +9,11 @@ phases, as BROAD's metric does) are left out.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
-from ..logfile import Log
+from ..logfile import Log, LogWarning
 from .metrics import ErrorSeries, ErrorSummary, orientation_errors, rmse
 
 
@@ -42,7 +44,17 @@ def log_errors(log: Log, quaternions: np.ndarray, skip_s: float = START_UP_S) ->
             "the log has no truth columns (true_qw true_qx true_qy true_qz): evaluate needs a log from"
             " `laban simulate` or `laban import broad`; use `laban replay` for logs without truth"
         )
-    series = orientation_errors(quaternions, log.truth, scored_samples(log, skip_s))
+    scored = scored_samples(log, skip_s)
+    series = orientation_errors(quaternions, log.truth, scored)
     if series.samples == 0:
         raise TruthError("no sample has both a valid estimate and a valid truth quaternion")
+    truth_valid = np.all(np.isfinite(log.truth), axis=1) & scored
+    no_estimate = int(np.count_nonzero(truth_valid & ~np.all(np.isfinite(quaternions), axis=1)))
+    if no_estimate:
+        warnings.warn(
+            f"the estimate is missing (not finite) on {no_estimate} of the {int(truth_valid.sum())} samples with "
+            f"truth: the error is over the other {series.samples} only; look for bad values in the log",
+            LogWarning,
+            stacklevel=2,
+        )
     return series, rmse(series)

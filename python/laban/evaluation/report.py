@@ -19,11 +19,11 @@ def summary_dict(summary: ErrorSummary) -> dict[str, float | int]:
 
 def table(rows: Mapping[str, Mapping[str, ErrorSummary]], first_column: str) -> str:
     """A text table: one row per key of `rows`, one column group per estimator, each
-    with total / heading / inclination RMSE in degrees."""
+    with total / heading / inclination RMSE in degrees, and the samples scored."""
     estimators = list(next(iter(rows.values())).keys()) if rows else []
-    width = max([len(first_column), *(len(name) for name in rows)])
+    width = max([len(first_column), len("RMSE, degrees"), *(len(name) for name in rows)])
     head = f"{first_column:<{width}}" + "".join(f" | {name:^23}" for name in estimators)
-    units = " " * width + " | total heading  incl  " * len(estimators)
+    units = f"{'RMSE, degrees':<{width}}" + " | total heading  incl  " * len(estimators)
     lines = [head, units.rstrip(), "-" * len(head)]
     for name, by_estimator in rows.items():
         cells = "".join(

@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 
 from .. import __version__, earth, hmc5883l
 from ..logfile import Log, write_log
+from ..outputs import atomic_write, write_text
 from . import scenarios
 from .imu import INTERNAL_RATE_HZ, ImuErrors, ImuOutput, ImuSettings, sample_rate_divider, simulate_imu
 from .magnetometer import MagnetometerErrors, MagnetometerOutput, simulate_magnetometer
@@ -32,24 +33,37 @@ class Simulation:
     field_nwu: NDArray[np.float64] = field(repr=False)
 
     def write(self, path: str | Path) -> tuple[Path, Path]:
-        """Writes LOG and LOG.truth.json beside it; returns both paths."""
+        """Writes LOG and LOG.truth.json beside it (`sidecar_path`); returns both paths."""
         path = Path(path)
         write_log(path, self.log)
-        sidecar = path.with_name(path.name + ".truth.json")
-        sidecar.write_text(json.dumps(self.truth, indent=2) + "\n")
+        sidecar = write_text(sidecar_path(path), json.dumps(self.truth, indent=2) + "\n")
         return path, sidecar
 
     def write_registers(self, path: str | Path) -> Path:
         """The raw register bytes (for the firmware-in-the-loop devices) as .npz."""
         path = Path(path)
-        np.savez_compressed(
-            path,
-            mpu6050_bursts=self.imu.bursts,
-            hmc5883l_data=self.magnetometer.data,
-            hmc5883l_rows=self.magnetometer.rows,
-            t=self.log.t,
-        )
+        with atomic_write(path, binary=True) as handle:
+            np.savez_compressed(
+                handle,
+                mpu6050_bursts=self.imu.bursts,
+                hmc5883l_data=self.magnetometer.data,
+                hmc5883l_rows=self.magnetometer.rows,
+                t=self.log.t,
+            )
         return path
+
+
+def sidecar_path(log_path: str | Path) -> Path:
+    """LOG.truth.json, beside LOG."""
+    path = Path(log_path)
+    return path.with_name(path.name + ".truth.json")
+
+
+def board_errors_rng(board: int) -> np.random.Generator:
+    """The generator that draws board `board`'s errors: its own stream, apart from any seed's."""
+    if board < 0:
+        raise ValueError(f"board {board}: a board id is a whole number >= 0")
+    return np.random.default_rng([board, 0x1ABA7])
 
 
 def simulate(
@@ -64,15 +78,20 @@ def simulate(
     imu_errors: ImuErrors | None = None,
     magnetometer_errors: MagnetometerErrors | None = None,
     imu_settings: ImuSettings | None = None,
+    board: int | None = None,
 ) -> Simulation:
     """Simulates `duration` seconds of a scenario at `rate` Hz.
 
-    Errors are drawn from `seed` unless given; pass ImuErrors.ideal() and
-    MagnetometerErrors.ideal() for a perfect board (noise still on).
+    `seed` draws the motion and the noise. The board's errors (offsets, scale, axes,
+    hard and soft iron) are drawn from `board` when given, the same for every seed
+    (one board, many recordings), else from `seed` (each seed its own board); pass
+    ImuErrors.ideal() and MagnetometerErrors.ideal() for a perfect board (noise still on).
     """
     divider = sample_rate_divider(rate)
     rng = np.random.default_rng(seed)
     motion_rng, imu_rng, mag_rng, error_rng = (np.random.default_rng(s) for s in rng.integers(0, 2**63, 4))
+    if board is not None:
+        error_rng = board_errors_rng(board)
     imu_errors = imu_errors if imu_errors is not None else ImuErrors.draw(error_rng)
     magnetometer_errors = magnetometer_errors if magnetometer_errors is not None else MagnetometerErrors.draw(error_rng)
     imu_settings = imu_settings or ImuSettings()
@@ -93,9 +112,11 @@ def simulate(
     actual_rate = INTERNAL_RATE_HZ / (divider + 1)
     meta: dict[str, object] = {
         "rate_hz": actual_rate,
-        "source": f"laban simulate {scenario} --duration {duration:g} --rate {rate:g} --seed {seed}",
+        "source": f"laban simulate {scenario} --duration {duration:g} --rate {rate:g} --seed {seed}"
+        + ("" if board is None else f" --board {board}"),
         "scenario": scenario,
         "seed": seed,
+        **({} if board is None else {"board": board}),
         "latitude_deg": latitude,
         "longitude_deg": field_model.longitude_deg,
         "altitude_km": altitude_km,
@@ -127,6 +148,7 @@ def simulate(
         "laban_version": __version__,
         "scenario": scenario,
         "seed": seed,
+        "board": board,
         "duration_s": duration,
         "rate_hz": actual_rate,
         "place": {

@@ -109,6 +109,11 @@ class ImuSettings:
 
 def sample_rate_divider(rate_hz: float) -> int:
     """SMPLRT_DIV for an output rate; raises unless 1 kHz / rate is a whole number 1..256."""
+    if not np.isfinite(rate_hz) or rate_hz <= 0:
+        raise ValueError(
+            f"{rate_hz:g} Hz is not a sample rate: give a positive rate the MPU6050 makes, "
+            "1000 Hz / (1 + SMPLRT_DIV) (e.g. 1000, 500, 250, 200, 125, 100, 50)"
+        )
     ratio = INTERNAL_RATE_HZ / rate_hz
     divider = round(ratio) - 1
     if not 0 <= divider <= 255 or abs(ratio - round(ratio)) > 1e-6 * ratio:

@@ -17,7 +17,7 @@ from .calibrate import SensorCalibration, benchmark_place, own_calibration, phon
 from .catalogue import CatalogueEntry, TrialName, read_catalogue
 from .checks import FrameCheck, FrameCheckError
 from .phone import ANDROID, IOS, recording_platform
-from .trial import TyrexImport, import_tyrex, refuse_input_as_output
+from .trial import TyrexImport, import_tyrex
 
 __all__ = [
     "ANDROID",
@@ -34,5 +34,4 @@ __all__ = [
     "phone_calibration",
     "read_catalogue",
     "recording_platform",
-    "refuse_input_as_output",
 ]

@@ -98,17 +98,6 @@ class TyrexImport:
         )
 
 
-def refuse_input_as_output(output: str | Path, inputs: list[Path]) -> None:
-    """Raises LogError when `output` is one of the import's input files."""
-    target = Path(output)
-    for path in inputs:
-        same = target.resolve() == path.resolve()
-        if not same and target.exists() and path.exists():
-            same = target.samefile(path)
-        if same:
-            raise LogError(f"{output}: that is one of the import's inputs ({path}); write the log elsewhere (-o)")
-
-
 def _device_folder_name(recording: PhoneRecording, trial_name: TrialName | None, entry: CatalogueEntry | None) -> str:
     if entry is not None:
         return entry.calibration_device
