@@ -69,6 +69,8 @@ def import_broad(path: str | Path) -> Log:
         "imu": "myon aktos-t",
         "truth": "optical (Optitrack), turned from ENU into NWU: q_NWU = Rz(-90 deg) * q_ENU",
         "trial": trial,
+        "calibrated": "gyro,accel,mag",
+        "calibration": "by the BROAD authors (the published trials are calibrated)",
     }
     trials = path.parent / "trials.json"
     if trials.is_file():

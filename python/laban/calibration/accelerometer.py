@@ -94,7 +94,8 @@ def calibrate_accelerometer(
         raise CalibrationError(f"unknown accelerometer method {method!r}: choose ellipsoid or six-position")
     if len(directions) < MINIMUM_ORIENTATIONS:
         raise CalibrationError(
-            f"the sensor was held still in {len(directions)} distinct orientations; the ellipsoid fit needs at "
+            f"the sensor was held still in {len(directions)} distinct "
+            f"orientation{'' if len(directions) == 1 else 's'}; the ellipsoid fit needs at "
             f"least {MINIMUM_ORIENTATIONS}: hold it still for 2 s in each of a dozen orientations (every face up, "
             "then tilted in between), or use --method six-position with each face up in turn"
         )

@@ -79,3 +79,11 @@ def coverage(directions: FloatArray, minimum: int = 2, face_threshold: float = 0
         if missing > face_threshold:
             scores.append((missing, name))
     return Coverage(counts, minimum, [name for _, name in sorted(scores, reverse=True)])
+
+
+def sparse_sides(faces: list[str]) -> str:
+    """The sides whose directions the readings miss, in words: every one of them is
+    "sparse on every side", not a list of all six."""
+    if len(faces) == len(FACES):
+        return "sparse on every side (the readings cover few directions anywhere)"
+    return "sparse toward the " + ", ".join(faces)

@@ -18,6 +18,7 @@ a symmetric positive-definite A with |A (x - b)| = R for every reading:
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -182,11 +183,20 @@ def _sensitivity(params: FloatArray, points: FloatArray, radius: float, spread: 
 ROBUST_SUBSAMPLE = 50_000
 
 
-def geometric_fit(points: FloatArray, radius: float, outlier_sigmas: float = 6.0) -> EllipsoidFit:
-    """Algebraic start, robust geometric fit, outlier rejection, final geometric fit."""
+#: The stages of `geometric_fit`, for a progress bar.
+FIT_STAGES = 4
+
+
+def geometric_fit(
+    points: FloatArray, radius: float, outlier_sigmas: float = 6.0, step: Callable[[], object] | None = None
+) -> EllipsoidFit:
+    """Algebraic start, robust geometric fit, outlier rejection, final geometric fit;
+    `step` is called after each of the FIT_STAGES stages (a progress bar's)."""
+    done = step if step is not None else (lambda: None)
     subsample = points[:: max(1, len(points) // ROBUST_SUBSAMPLE)]
     centre, matrix = algebraic_fit(subsample, radius)
     start = _pack(centre, matrix)
+    done()
     first = _residuals(start, subsample, radius)
     noise = max(1.4826 * float(np.median(np.abs(first - np.median(first)))), 1e-6 * radius)
     robust = least_squares(
@@ -198,17 +208,20 @@ def geometric_fit(points: FloatArray, radius: float, outlier_sigmas: float = 6.0
         f_scale=3.0 * noise,
         method="trf",
     )
+    done()
     residuals = _residuals(robust.x, points, radius)
     spread = 1.4826 * float(np.median(np.abs(residuals - np.median(residuals))))
     inliers = np.abs(residuals - np.median(residuals)) <= outlier_sigmas * max(spread, 1e-6 * radius)
     if inliers.sum() < 10:
         raise FitError("after rejecting outliers fewer than 10 readings remain")
     final = least_squares(_residuals, robust.x, jac=_jacobian, args=(points[inliers], radius), method="lm")
+    done()
     centre, matrix = _unpack(final.x)
     if np.min(np.linalg.eigvalsh(matrix)) <= 0:
         raise FitError("the fit ended on a matrix that is not positive definite: the readings are degenerate")
     residuals = _residuals(final.x, points, radius)
     condition, uncertainty = _sensitivity(final.x, points[inliers], radius, float(np.std(residuals[inliers])))
+    done()
     return EllipsoidFit(
         centre=centre,
         matrix=matrix,

@@ -11,8 +11,8 @@ from numpy.typing import NDArray
 
 from ..earth import STANDARD_GRAVITY
 from ..geometry import apply_calibration
-from .coverage import Coverage, coverage
-from .ellipsoid import EllipsoidFit, FitError, geometric_fit
+from .coverage import FACES, Coverage, coverage
+from .ellipsoid import FIT_STAGES, EllipsoidFit, FitError, geometric_fit
 from .errors import CalibrationError
 
 FloatArray = NDArray[np.float64]
@@ -72,6 +72,8 @@ class MagnetometerCalibration:
 
 
 def _advice_for_faces(faces: list[str], inclination_deg: float | None) -> str:
+    if len(faces) == len(FACES):
+        return "turn the sensor slowly through every orientation, each side toward the ground and the sky in turn"
     dip = abs(inclination_deg) if inclination_deg is not None else 60.0
     where = "below" if inclination_deg is None or inclination_deg >= 0 else "above"
     sides = ", ".join(faces)
@@ -102,6 +104,7 @@ def calibrate_magnetometer(
     inclination_deg: float | None = None,
     gravity: float = STANDARD_GRAVITY,
     overflow: int = 0,
+    progress: bool = False,
 ) -> MagnetometerCalibration:
     """Fits hard and soft iron to (N, 3) magnetometer readings in µT (NaN rows: no sample).
 
@@ -113,6 +116,7 @@ def calibrate_magnetometer(
         inclination_deg: the WMM inclination, compared with the measured dip.
         gravity: local gravity (m/s²) for picking quiet accelerometer rows.
         overflow: readings the caller already dropped as overflow, to report.
+        progress: show the fit's stages as a progress bar on stderr.
 
     Raises:
         CalibrationError: too few readings, too little coverage, an ill-conditioned fit.
@@ -131,8 +135,13 @@ def calibrate_magnetometer(
             f"only {len(points)} magnetometer readings (at least {MINIMUM_SAMPLES} needed): record at least 30 s "
             "while turning the sensor slowly through every orientation"
         )
+    from tqdm import tqdm
+
     try:
-        fit: EllipsoidFit = geometric_fit(points, field_ut)
+        with tqdm(
+            total=FIT_STAGES, desc="magnetometer fit", unit="stage", disable=None if progress else True, leave=False
+        ) as bar:
+            fit: EllipsoidFit = geometric_fit(points, field_ut, step=bar.update)
     except FitError as error:
         raise CalibrationError(
             f"the magnetometer fit failed: {error}; turn the sensor through every orientation, not about one axis"

@@ -11,6 +11,7 @@ from .. import earth
 from ..logfile import Log
 from .accelerometer import AccelerometerCalibration, calibrate_accelerometer
 from .calfile import Calibration
+from .coverage import sparse_sides
 from .errors import CalibrationError
 from .gyro_matrix import GyroMatrixCalibration, calibrate_gyro_matrix
 from .gyroscope import GyroscopeCalibration, calibrate_gyroscope
@@ -79,6 +80,32 @@ class Result:
     accel: AccelerometerCalibration | None = None
     mag: MagnetometerCalibration | None = None
     place: Place | None = None
+    refused: dict[str, str] = field(default_factory=dict)  #: sensor → why (with keep_going)
+
+
+def _calibrate_magnetometer(log: Log, place: Place, acc: np.ndarray, result: Result, progress: bool) -> None:
+    """The magnetometer part of `calibrate_log`, into `result`."""
+    if log.mag is None:
+        raise CalibrationError(
+            "the log has no magnetometer columns (mx, my, mz): record with the magnetometer connected "
+            "(the board prints 'HMC5883L found' or 'QMC5883L found' at start-up)"
+        )
+    if place.field_ut is None:
+        raise CalibrationError(
+            "the local field strength is unknown (the log has no place): give --lat, --lon and --date "
+            "(the World Magnetic Model gives it) or --field-ut"
+        )
+    overflow_column = log.extra.get("mag_overflow")
+    overflow = int(np.nansum(overflow_column)) if overflow_column is not None else 0
+    result.mag = calibrate_magnetometer(
+        log.mag, place.field_ut, acc, place.inclination_deg, place.gravity_ms2, overflow
+    )
+    calibration = result.calibration
+    calibration.hard_iron = result.mag.hard_iron
+    calibration.soft_iron = result.mag.soft_iron
+    calibration.field_ut = place.field_ut
+    calibration.inclination_deg = place.inclination_deg
+    calibration.quality["mag"] = result.mag.quality.as_dict()
 
 
 def calibrate_log(
@@ -87,11 +114,16 @@ def calibrate_log(
     place: Place | None = None,
     accel_method: str = "ellipsoid",
     source: str | None = None,
+    keep_going: bool = False,
+    progress: bool = False,
 ) -> Result:
     """Calibrates the sensors asked for from one log.
 
     The accelerometer, when calibrated, is corrected before the magnetometer's dip
-    check. Raises CalibrationError with the cause and the fix.
+    check. Raises CalibrationError with the cause and the fix; with `keep_going`, a
+    sensor that fails is recorded in `Result.refused` and the others are still
+    calibrated (the error is raised only when every sensor fails). `progress` shows
+    the magnetometer fit's stages on stderr.
     """
     for sensor in sensors:
         if sensor not in SENSORS:
@@ -100,41 +132,41 @@ def calibrate_log(
     result = Result(Calibration(source=source, place=place.place, date=place.date), place=place)
     calibration = result.calibration
     calibration.gravity_ms2 = place.gravity_ms2
+
+    def refuse(sensor: str, error: CalibrationError) -> None:
+        if not keep_going:
+            raise error
+        result.refused[sensor] = str(error)
+
     if "gyro" in sensors:
-        result.gyro = calibrate_gyroscope(log.t, log.gyr, log.acc, log.mag, log.extra.get("temp"))
-        calibration.gyro_bias = result.gyro.bias
-        calibration.quality["gyro"] = {
-            **result.gyro.quality.as_dict(),
-            "temperature_c": result.gyro.temperature_c,
-        }
+        try:
+            result.gyro = calibrate_gyroscope(log.t, log.gyr, log.acc, log.mag, log.extra.get("temp"))
+        except CalibrationError as error:
+            refuse("gyro", error)
+        else:
+            calibration.gyro_bias = result.gyro.bias
+            calibration.quality["gyro"] = {
+                **result.gyro.quality.as_dict(),
+                "temperature_c": result.gyro.temperature_c,
+            }
     acc = log.acc
     if "accel" in sensors:
-        result.accel = calibrate_accelerometer(log.t, log.acc, log.gyr, place.gravity_ms2, accel_method)
-        calibration.accel_offset = result.accel.offset
-        calibration.accel_matrix = result.accel.matrix
-        calibration.quality["accel"] = result.accel.quality.as_dict()
-        acc = result.accel.apply(log.acc)
+        try:
+            result.accel = calibrate_accelerometer(log.t, log.acc, log.gyr, place.gravity_ms2, accel_method)
+        except CalibrationError as error:
+            refuse("accel", error)
+        else:
+            calibration.accel_offset = result.accel.offset
+            calibration.accel_matrix = result.accel.matrix
+            calibration.quality["accel"] = result.accel.quality.as_dict()
+            acc = result.accel.apply(log.acc)
     if "mag" in sensors:
-        if log.mag is None:
-            raise CalibrationError(
-                "the log has no magnetometer columns (mx, my, mz): record with the magnetometer connected "
-                "(the board prints 'HMC5883L found' or 'QMC5883L found' at start-up)"
-            )
-        if place.field_ut is None:
-            raise CalibrationError(
-                "the local field strength is unknown (the log has no place): give --lat, --lon and --date "
-                "(the World Magnetic Model gives it) or --field-ut"
-            )
-        overflow_column = log.extra.get("mag_overflow")
-        overflow = int(np.nansum(overflow_column)) if overflow_column is not None else 0
-        result.mag = calibrate_magnetometer(
-            log.mag, place.field_ut, acc, place.inclination_deg, place.gravity_ms2, overflow
-        )
-        calibration.hard_iron = result.mag.hard_iron
-        calibration.soft_iron = result.mag.soft_iron
-        calibration.field_ut = place.field_ut
-        calibration.inclination_deg = place.inclination_deg
-        calibration.quality["mag"] = result.mag.quality.as_dict()
+        try:
+            _calibrate_magnetometer(log, place, acc, result, progress)
+        except CalibrationError as error:
+            refuse("mag", error)
+    if len(result.refused) == len(sensors):
+        raise CalibrationError("; ".join(f"{sensor}: {why}" for sensor, why in result.refused.items()))
     gyro_ready = result.gyro is not None and result.accel is not None and result.mag is not None
     if "gyro" in sensors and gyro_ready and result.gyro is not None and result.mag is not None and log.mag is not None:
         # Scale and cross-axis from the turns between holds, in the frame the calibrated
@@ -208,7 +240,7 @@ def report(result: Result) -> str:
             f"  spread      {q.spread_ut:.3f} µT = {q.spread_percent:.2f} % of the field (before: "
             f"{q.raw_spread_percent:.1f} %)",
             f"  coverage    {q.coverage_percent:.0f} % of 128 equal-area directions"
-            + (f"; sparse: {', '.join(q.missing_faces)}" if q.missing_faces else ""),
+            + (f"; {sparse_sides(q.missing_faces)}" if q.missing_faces else ""),
             f"  condition   {q.condition:.3g} (1 is ideal; over 100 is refused); predicted error "
             f"{q.uncertainty_percent:.3f} % (over 1 % is refused)",
         ]
@@ -218,4 +250,5 @@ def report(result: Result) -> str:
     for part in (result.gyro, result.accel, result.mag):
         if part is not None:
             lines += [f"warning: {w}" for w in part.quality.warnings]
+    lines += [f"not calibrated: {sensor}: {why}" for sensor, why in result.refused.items()]
     return "\n".join(lines)

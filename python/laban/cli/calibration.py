@@ -55,7 +55,10 @@ def _calibrate(
     check_outputs([output, header, line, plot_file], [log_file])
     log = read_log(log_file)
     place = resolve_place(log, latitude, longitude, altitude_km, date, field_ut)
-    result = calibrate_log(log, sensors, place, accel_method=method, source=log_file.name)
+    # `calibrate all` keeps the parts that work when one is refused (and says which).
+    result = calibrate_log(
+        log, sensors, place, accel_method=method, source=log_file.name, keep_going=len(sensors) > 1, progress=True
+    )
     click.echo(report(result))
     calibration = result.calibration
     if output.is_file():
@@ -66,13 +69,19 @@ def _calibrate(
     write_text(header, calibration.c_header())
     write_text(line, calibration.upload_line() + "\n")
     click.echo(f"wrote {output}, {header} and {line}")
-    if plot_file is not None:
+    if plot_file is not None and "mag" not in result.refused:
         if result.mag is None or log.mag is None:
             raise click.ClickException("--plot draws the magnetometer fit: calibrate mag (or all) to use it")
         from .. import plots
 
         figure = plots.plot_magnetometer_fit(log.mag, result.mag, f"{log_file.name}: magnetometer calibration")
         click.echo(f"wrote {plots.save(figure, plot_file)}")
+    if result.refused:
+        written = ", ".join(s for s in sensors if s not in result.refused)
+        raise click.ClickException(
+            f"{', '.join(result.refused)} not calibrated (the reason is printed above); {written} written to "
+            f"{output}: record again for the missing part and run `laban calibrate {next(iter(result.refused))}`"
+        )
 
 
 field_option = click.option("--field-ut", **finite(1.0, 100.0), help="Local field strength, µT (instead of the WMM).")
