@@ -27,7 +27,21 @@ AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
 
 
 def _title(log: Log) -> str:
-    return str(log.meta.get("source", "Laban log"))
+    """What the figure shows: the recording, and for an estimate the filter, the
+    calibration and the declination it ran with."""
+    title = str(log.meta.get("source", "Laban log"))
+    estimator = log.meta.get("estimator")
+    if estimator is None:
+        return title
+    calibrated = log.meta.get("calibrated")
+    if calibrated in (None, "", "none", "nothing"):
+        calibration = "uncalibrated"
+    else:
+        by = log.meta.get("calibration")
+        calibration = f"calibrated ({calibrated}{f' by {by}' if by else ''})"
+    declination = log.meta.get("declination_deg")
+    heading = f"declination {float(declination):+.2f}°" if isinstance(declination, (int, float)) else "magnetic"
+    return f"{title}\nestimate: filter {estimator}, {calibration}, {heading}"
 
 
 def _wrapped_line(axes: Axes, t: NDArray[np.float64], heading: NDArray[np.float64], **style: object) -> None:
@@ -152,10 +166,11 @@ def plot_calibration(
     counts: NDArray[np.int64],
     field_ut: float,
     title: str,
+    summary: str = "",
 ) -> Figure:
     """Raw against calibrated magnetometer readings in three projections, with the
     fitted sphere, and the sphere of directions coloured by how many readings fell in
-    each equal-area bin (grey: none)."""
+    each equal-area bin (grey: none); `summary` (the fit's figures) beside the map."""
     from .calibration import coverage as cover
 
     figure = plt.figure(figsize=(15, 9.5), layout="constrained")
@@ -171,7 +186,10 @@ def plot_calibration(
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
         ax.legend(loc="upper right", fontsize=8, markerscale=6)
-    ax = figure.add_subplot(grid[1, :], projection="mollweide")
+    text = figure.add_subplot(grid[1, 0])
+    text.axis("off")
+    text.text(0.0, 1.0, summary, va="top", ha="left", family="monospace", fontsize=9, transform=text.transAxes)
+    ax = figure.add_subplot(grid[1, 1:], projection="mollweide")
     z_edges = np.linspace(-1.0, 1.0, cover.BANDS + 1)
     latitude_edges = np.arcsin(z_edges)
     longitude_edges = np.linspace(-np.pi, np.pi, cover.SECTORS + 1)
@@ -212,7 +230,20 @@ def plot_magnetometer_fit(raw: NDArray[np.float64], fit: MagnetometerCalibration
     present = raw[np.all(np.isfinite(raw), axis=1)]
     corrected = fit.apply(present)
     counts = np.bincount(bin_of(corrected), minlength=BINS)
-    return plot_calibration(present, corrected, counts, float(fit.quality.field_ut), title)
+    q = fit.quality
+    summary = "\n".join(
+        [
+            "hard iron (µT)  " + "  ".join(f"{v:7.2f}" for v in fit.hard_iron),
+            "soft iron       "
+            + "\n                ".join("  ".join(f"{v:7.4f}" for v in row) for row in fit.soft_iron),
+            f"field           {q.field_ut:.2f} µT",
+            f"spread          {q.spread_ut:.3f} µT ({q.spread_percent:.2f} %; raw {q.raw_spread_percent:.1f} %)",
+            f"coverage        {q.coverage_percent:.0f} % of directions",
+            f"readings        {q.samples} ({q.outliers} outliers rejected)",
+            f"predicted error {q.uncertainty_percent:.3f} % of the field",
+        ]
+    )
+    return plot_calibration(present, corrected, counts, float(q.field_ut), title, summary)
 
 
 def plot_errors(t: NDArray[np.float64], series: Mapping[str, ErrorSeries], title: str) -> Figure:
@@ -234,8 +265,8 @@ def plot_errors(t: NDArray[np.float64], series: Mapping[str, ErrorSeries], title
 
 
 def plot_group_bars(groups: Mapping[str, Mapping[str, ErrorSummary]], title: str) -> Figure:
-    """Mean total RMSE per group, one bar per estimator, on a log scale (the estimators
-    differ by factors)."""
+    """Mean total RMSE per group, one bar per estimator, each labelled with its value
+    (a linear scale: 1.27 looks as much smaller than 1.98 as it is)."""
     names = list(groups)
     estimators = list(next(iter(groups.values())).keys()) if groups else []
     figure, ax = plt.subplots(figsize=(14.0, 5.2), layout="constrained")
@@ -243,11 +274,12 @@ def plot_group_bars(groups: Mapping[str, Mapping[str, ErrorSummary]], title: str
     x = np.arange(len(names))
     for i, estimator in enumerate(estimators):
         values = [groups[g][estimator].total for g in names]
-        ax.bar(x + (i - (len(estimators) - 1) / 2) * width, values, width, label=estimator)
+        bars = ax.bar(x + (i - (len(estimators) - 1) / 2) * width, values, width, label=estimator)
+        ax.bar_label(bars, fmt="%.2f", fontsize=7, rotation=90, padding=2)
     ax.set_xticks(x, names, rotation=30, ha="right")
-    ax.set_ylabel("mean total RMSE (°, log scale)")
-    ax.set_yscale("log")
-    ax.grid(axis="y", which="both", alpha=0.3)
+    ax.set_ylabel("mean total RMSE (°)")
+    ax.margins(y=0.15)
+    ax.grid(axis="y", alpha=0.3)
     ax.legend(fontsize=8, ncol=3)
     ax.set_title(title)
     return figure

@@ -393,3 +393,31 @@ def test_gyroscope_matrix_needs_turns_about_every_axis(monkeypatch):
     tour = twin.simulate("tour", 60.0, 200.0, seed=43, imu_errors=ImuErrors.ideal()).log
     with pytest.raises(CalibrationError, match=r"needs 5 still holds of 0.4 s .* found 1"):
         calibrate_gyro_matrix(tour.t, tour.gyr, tour.acc, tour.mag, np.zeros(3))
+
+
+def _tumble(dip_deg: float, tilt_scatter_deg: float, seed: int = 5) -> tuple[np.ndarray, np.ndarray]:
+    """Readings of a perfect magnetometer (45 µT at `dip_deg`) and accelerometer in random
+    orientations, the accelerometer's direction scattered as a moving hand scatters it."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(seed)
+    body = Rotation.random(3000, random_state=rng)
+    dip = np.radians(dip_deg)
+    field = body.inv().apply(45.0 * np.array([np.cos(dip), 0.0, -np.sin(dip)]))
+    wobble = Rotation.from_rotvec(rng.normal(0.0, np.radians(tilt_scatter_deg), (3000, 3)))
+    accel = (wobble * body.inv()).apply([0.0, 0.0, 9.81])
+    return field, accel
+
+
+@pytest.mark.parametrize(
+    ("measured", "scatter", "warned"),
+    [(60.0, 0.5, False), (45.0, 0.5, True), (52.0, 23.0, False)],
+)
+def test_dip_warning_only_beyond_its_scatter_and_says_what_it_measured(measured, scatter, warned):
+    mag, accel = _tumble(measured, scatter)
+    fit = calibrate_magnetometer(mag, 45.0, accel, inclination_deg=60.0, gravity=9.81)
+    dip_warnings = [w for w in fit.quality.warnings if "dip" in w]
+    assert bool(dip_warnings) == warned, fit.quality.warnings
+    if warned:
+        assert "WMM inclination 60.0°" in dip_warnings[0] and "quiet samples" in dip_warnings[0]
+        assert "mag_axes" in dip_warnings[0]

@@ -26,12 +26,15 @@ MAXIMUM_CONDITION = 100.0
 #: Refused when the predicted 1σ error of b (in % of the field) or of A (in %) is larger:
 #: readings turned about one axis leave the fit undetermined across it.
 MAXIMUM_UNCERTAINTY_PERCENT = 1.0
-#: Warned above this predicted error.
-GOOD_UNCERTAINTY_PERCENT = 0.2
+#: Warned above this predicted error (0.5 % of the field moves a heading by about 0.3°).
+GOOD_UNCERTAINTY_PERCENT = 0.5
 #: Warned below this coverage or above this condition: the fit holds but is weaker.
 GOOD_COVERAGE_PERCENT = 60.0
 GOOD_CONDITION = 20.0
-#: Warned when the dip angle from the data and the WMM inclination differ by more (degrees).
+#: Warned when the dip angle from the data and the WMM inclination differ by more (degrees),
+#: and by more than the dip's own scatter over the quiet samples (a hand-held sensor that
+#: moves while "quiet" scatters by ±20° and more; an axis-map mistake shifts the dip by
+#: tens of degrees).
 DIP_TOLERANCE_DEG = 3.0
 
 
@@ -166,18 +169,26 @@ def calibrate_magnetometer(
         warnings.append(f"coverage is only {cover.percent:.0f} %: {advice}")
     if fit.condition > GOOD_CONDITION or uncertainty > GOOD_UNCERTAINTY_PERCENT:
         warnings.append(
-            f"the fit is weakly determined (condition {fit.condition:.3g}, uncertainty {uncertainty:.2g} %): "
-            "add more orientations"
+            f"the fit is weakly determined: predicted error {uncertainty:.2g} % of the field (good below "
+            f"{GOOD_UNCERTAINTY_PERCENT:g} %, refused above {MAXIMUM_UNCERTAINTY_PERCENT:g} %), condition "
+            f"{fit.condition:.3g} (good below {GOOD_CONDITION:g}); headings may be off by up to about "
+            f"{np.degrees(uncertainty / 100.0):.1f}°: add orientations the recording missed and calibrate again"
         )
     dip = None
     if accel is not None:
         accel_rows = np.asarray(accel, dtype=float)[finite]
         dip = _dip(np.where(fit.inliers[:, None], corrected, np.nan), accel_rows, gravity)
-    if dip is not None and inclination_deg is not None and abs(dip[0] - inclination_deg) > DIP_TOLERANCE_DEG:
+    if (
+        dip is not None
+        and inclination_deg is not None
+        and abs(dip[0] - inclination_deg) > max(DIP_TOLERANCE_DEG, dip[1])
+    ):
         warnings.append(
-            f"the dip from the data ({dip[0]:.1f}°) differs from the WMM inclination ({inclination_deg:.1f}°) by "
-            f"{abs(dip[0] - inclination_deg):.1f}°: check the magnetometer's axis map (mag_axes) against the "
-            "accelerometer's axes, and calibrate the accelerometer"
+            f"the dip measured from gravity and the corrected field, {dip[0]:.1f}° ± {dip[1]:.1f}° over the "
+            f"quiet samples, differs from the WMM inclination {inclination_deg:.1f}° by "
+            f"{abs(dip[0] - inclination_deg):.1f}° (more than {DIP_TOLERANCE_DEG:g}° and than its scatter): check "
+            "the magnetometer's axis map (mag_axes) against the accelerometer's axes, and calibrate the "
+            "accelerometer"
         )
     raw_norms = np.linalg.norm(points, axis=1)
     quality = MagnetometerQuality(

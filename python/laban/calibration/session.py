@@ -15,7 +15,7 @@ from .coverage import sparse_sides
 from .errors import CalibrationError
 from .gyro_matrix import GyroMatrixCalibration, calibrate_gyro_matrix
 from .gyroscope import GyroscopeCalibration, calibrate_gyroscope
-from .magnetometer import MagnetometerCalibration, calibrate_magnetometer
+from .magnetometer import DIP_TOLERANCE_DEG, MagnetometerCalibration, calibrate_magnetometer
 
 SENSORS = ("gyro", "accel", "mag")
 
@@ -247,6 +247,11 @@ def report(result: Result) -> str:
         if q.dip_deg is not None:
             expected = f" against the WMM's {q.expected_dip_deg:.2f}°" if q.expected_dip_deg is not None else ""
             lines.append(f"  dip check   {q.dip_deg:.2f}° ± {q.dip_spread_deg:.2f}° from gravity and field{expected}")
+            if q.dip_spread_deg is not None and q.dip_spread_deg > DIP_TOLERANCE_DEG:
+                lines.append(
+                    f"              (a scatter over {DIP_TOLERANCE_DEG:g}°: the sensor moved in its quiet samples, "
+                    "so this check sees only large axis errors)"
+                )
     for part in (result.gyro, result.accel, result.mag):
         if part is not None:
             lines += [f"warning: {w}" for w in part.quality.warnings]
