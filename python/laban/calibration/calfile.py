@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import datetime as dt
 import json
+import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -50,19 +51,33 @@ VERSION = 2
 READABLE_VERSIONS = (1, 2)
 
 
+def _numbers(value: object, name: str, path: str) -> FloatArray:
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError) as error:
+        raise CalibrationError(f"{path}: {name} must hold numbers, got {value!r}") from error
+
+
 def _vector(value: object, name: str, path: str) -> FloatArray | None:
     if value is None:
         return None
-    array = np.asarray(value, dtype=float)
+    array = _numbers(value, name, path)
     if array.shape != (3,) or not np.all(np.isfinite(array)):
         raise CalibrationError(f"{path}: {name} must be 3 finite numbers, got {value!r}")
     return array
 
 
+def _finite(value: float) -> bool:
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
+
+
 def _matrix(value: object, name: str, path: str) -> FloatArray | None:
     if value is None:
         return None
-    array = np.asarray(value, dtype=float)
+    array = _numbers(value, name, path)
     if array.shape != (3, 3) or not np.all(np.isfinite(array)):
         raise CalibrationError(f"{path}: {name} must be a 3×3 matrix of finite numbers (rows), got {value!r}")
     return array
@@ -193,7 +208,7 @@ class Calibration:
         for key in ("declination_deg", "inclination_deg", "field_ut", "gravity_ms2"):
             value = getattr(calibration, key)
             if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))
-                                      or not np.isfinite(value)):  # fmt: skip
+                                      or not _finite(value)):  # fmt: skip
                 raise CalibrationError(f"{path}: {key} must be a finite number or null, got {value!r}")
         calibration.check(name)
         return calibration
