@@ -223,3 +223,18 @@ def test_an_importer_never_builds_a_log_the_writer_refuses(tmp_path: Path):
     log = Log(t=np.arange(3.0), gyr=np.zeros((3, 3)), acc=np.full((3, 3), np.inf))
     with pytest.raises(LogError, match="column ax is inf"):
         write_log(tmp_path / "x.csv", log)
+
+
+def test_evaluate_warns_when_it_scores_few_samples_or_misses_estimates():
+    from laban.evaluation.logs import FEW_SAMPLES, log_errors
+
+    simulation = twin.simulate("tour", 1.5, 100.0, 2)
+    log = simulation.log
+    assert log.truth is not None
+    estimate = log.truth.copy()
+    estimate[120:] = np.nan  # the estimate went missing after 1.2 s
+    with pytest.warns(LogWarning) as caught:
+        _, summary = log_errors(log, estimate)
+    messages = " ".join(str(w.message) for w in caught)
+    assert f"only {summary.samples} samples scored (fewer than {FEW_SAMPLES})" in messages
+    assert "the estimate is missing (not finite) on 30 of the 50 samples with truth" in messages

@@ -24,6 +24,8 @@ class TruthError(ValueError):
 #: Seconds at the start of a log left out of the errors: the estimators' start-up
 #: (the first heading comes with the first magnetometer sample; averages settle).
 START_UP_S = 1.0
+#: Warned when fewer samples are scored: an RMSE over fewer says little.
+FEW_SAMPLES = 100
 
 
 def scored_samples(log: Log, skip_s: float = START_UP_S) -> np.ndarray:
@@ -54,6 +56,13 @@ def log_errors(log: Log, quaternions: np.ndarray, skip_s: float = START_UP_S) ->
         warnings.warn(
             f"the estimate is missing (not finite) on {no_estimate} of the {int(truth_valid.sum())} samples with "
             f"truth: the error is over the other {series.samples} only; look for bad values in the log",
+            LogWarning,
+            stacklevel=2,
+        )
+    if series.samples < FEW_SAMPLES:
+        warnings.warn(
+            f"only {series.samples} samples scored (fewer than {FEW_SAMPLES}): the RMSE says little; "
+            "evaluate a longer recording",
             LogWarning,
             stacklevel=2,
         )
