@@ -9,13 +9,23 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 #: The recordings described in ../shared/data/README.md (not copied into the repository).
 SHARED_DATA = ROOT.parent / "shared" / "data"
+#: Small excerpts of them, with their licences (tests/data/README.md).
+TEST_DATA = ROOT / "tests" / "data"
 
 
 @pytest.fixture(scope="session")
 def shared_data() -> Path:
+    """The whole public recordings, for the checks over whole datasets: where they are
+    absent (a clone on its own) those checks say so in one line instead of running."""
     if not SHARED_DATA.is_dir():
-        pytest.fail(f"the shared recordings are missing: expected them at {SHARED_DATA}")
+        pytest.skip(f"the whole recordings are not at {SHARED_DATA} (a clone on its own): this check needs them")
     return SHARED_DATA
+
+
+@pytest.fixture(scope="session")
+def test_data() -> Path:
+    """The excerpts in tests/data (BROAD, Fusion's CSV, sunsided set 1)."""
+    return TEST_DATA
 
 
 def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:

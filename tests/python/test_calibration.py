@@ -165,8 +165,8 @@ def relative_spread(corrected: np.ndarray) -> float:
     return float(np.std(norms) / np.mean(norms))
 
 
-def test_real_recording_beats_li_griffiths_and_magcal(shared_data):
-    log = importers.import_sunsided(shared_data / "mpu6050-hmc5883l" / "set-1" / "tilt-sphere")
+def test_real_recording_beats_li_griffiths_and_magcal(test_data):
+    log = importers.import_sunsided(test_data / "mpu6050-hmc5883l" / "set-1" / "tilt-sphere")
     points = log.mag[np.all(np.isfinite(log.mag), axis=1)]
     field = 50.0  # the set's place is unknown; any scale, the same for every method
     laban_fit = calibrate_magnetometer(log.mag, field)

@@ -119,19 +119,19 @@ def test_declination_warns_outside_the_model():
     assert output.exit_code == 0 and "warning:" in output.output and "outside WMM-2025's validity" in output.output
 
 
-def test_import_and_plot(tmp_path, shared_data):
-    broad = shared_data / "broad" / "24_disturbed_tapping_A.mat"
+def test_import_and_plot(tmp_path, test_data):
+    broad = test_data / "broad" / "24_disturbed_tapping_A.mat"
     log_path = tmp_path / "tapping.csv"
     output = run("import", "broad", str(broad), "-o", str(log_path))
     assert output.exit_code == 0 and "truth" in output.output
     plot = run("plot", str(log_path), "-o", str(tmp_path / "tapping.png"))
     assert plot.exit_code == 0 and (tmp_path / "tapping.png").stat().st_size > 10_000
-    sunsided = shared_data / "mpu6050-hmc5883l" / "set-1" / "tilt-sphere"
+    sunsided = test_data / "mpu6050-hmc5883l" / "set-1" / "tilt-sphere"
     output = run("import", "sunsided", str(sunsided), "-o", str(tmp_path / "sphere.csv"))
     assert output.exit_code == 0
     mag = run("plot", str(tmp_path / "sphere.csv"), "--mag", "-o", str(tmp_path / "sphere.png"))
     assert mag.exit_code == 0 and (tmp_path / "sphere.png").exists()
-    fusion = shared_data / "fusion-example" / "sensor_data.csv"
+    fusion = test_data / "fusion-example" / "sensor_data.csv"
     assert run("import", "fusion-csv", str(fusion), "-o", str(tmp_path / "fusion.csv")).exit_code == 0
 
 

@@ -11,8 +11,8 @@ from laban import importers
 from laban.logfile import LogError, read_log, write_log
 
 
-def test_broad_truth_is_turned_into_north_west_up(shared_data, tmp_path):
-    path = shared_data / "broad" / "01_undisturbed_slow_rotation_A.mat"
+def test_broad_truth_is_turned_into_north_west_up(test_data, tmp_path):
+    path = test_data / "broad" / "01_undisturbed_slow_rotation_A.mat"
     log = importers.import_broad(path)
     assert log.meta["rate_hz"] == pytest.approx(285.714, abs=1e-3)
     assert "movement" in log.extra and set(np.unique(log.extra["movement"])) <= {0.0, 1.0}
@@ -36,9 +36,9 @@ def test_broad_truth_is_turned_into_north_west_up(shared_data, tmp_path):
     np.testing.assert_array_equal(np.isnan(back.truth), np.isnan(log.truth))
 
 
-def test_fusion_csv_units(shared_data):
-    log = importers.import_fusion_csv(shared_data / "fusion-example" / "sensor_data.csv")
-    assert len(log) == 13514
+def test_fusion_csv_units(test_data):
+    log = importers.import_fusion_csv(test_data / "fusion-example" / "sensor_data.csv")
+    assert len(log) == 1000
     still = slice(0, 200)
     assert np.linalg.norm(log.acc[still], axis=1).mean() == pytest.approx(9.8, abs=0.15)  # g -> m/s²
     assert np.abs(log.gyr[still]).max() < np.radians(5)  # °/s -> rad/s
@@ -46,8 +46,8 @@ def test_fusion_csv_units(shared_data):
     assert log.meta["rate_hz"] == pytest.approx(100, rel=0.05)
 
 
-def test_sunsided_units_sign_flip_and_magnetometer_rows(shared_data):
-    folder = shared_data / "mpu6050-hmc5883l" / "set-1" / "unmoved-x-pointing-forward"
+def test_sunsided_units_sign_flip_and_magnetometer_rows(test_data):
+    folder = test_data / "mpu6050-hmc5883l" / "set-1" / "unmoved-x-pointing-forward"
     log = importers.import_sunsided(folder)
     import h5py
 
@@ -64,7 +64,7 @@ def test_sunsided_units_sign_flip_and_magnetometer_rows(shared_data):
     assert "temp" in log.extra
 
 
-def test_importers_name_bad_input(tmp_path, shared_data):
+def test_importers_name_bad_input(tmp_path):
     with pytest.raises(LogError, match="no such file"):
         importers.import_broad(tmp_path / "missing.mat")
     not_broad = tmp_path / "other.csv"

@@ -185,8 +185,12 @@ def test_os_errors_become_one_line_and_debug_shows_the_traceback(tmp_path: Path)
     assert result.exit_code == 1
     assert "out.csv: Permission denied; check the path, its permissions" in result.output
     assert "Traceback" not in result.output
-    debug = CliRunner().invoke(main, ["--debug", "replay", str(tmp_path / "x.csv")])
-    assert debug.exit_code != 0  # click refuses the missing file itself; --debug is an accepted option
+    broken = tmp_path / "broken.csv"
+    broken.write_text("not a log\n")
+    plain = CliRunner().invoke(main, ["replay", str(broken), "-o", str(tmp_path / "o.csv")])
+    assert plain.exit_code == 1 and "not a Laban log" in plain.output
+    debug = CliRunner().invoke(main, ["--debug", "replay", str(broken), "-o", str(tmp_path / "o.csv")])
+    assert isinstance(debug.exception, ValueError) and "not a Laban log" in str(debug.exception)
 
 
 def test_permission_error_on_output_is_one_line(tour: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
