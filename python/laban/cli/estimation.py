@@ -175,7 +175,7 @@ def evaluate(
         if given:
             raise click.UsageError(
                 f"{', '.join(given)} cannot be used with --broad: BROAD's trials are calibrated by their authors "
-                "and scored on inclination and heading drift, without a declination; drop them"
+                "and their truth is aligned to magnetic north (no declination); drop them"
             )
         from ..evaluation.broad_run import evaluate_trials
 
