@@ -20,11 +20,15 @@ STAMPS := build/stamps
 
 APT_PACKAGES := build-essential cmake ninja-build python3 python3-venv python3-dev \
 	gcc-avr avr-libc binutils-avr gcc-arm-none-eabi libnewlib-arm-none-eabi \
-	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm
+	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm \
+	nodejs npm chromium chromium-driver
 # Commands that show the apt packages are present (one per package group); libsimavr-dev
 # and arduino-core-avr (no command) are checked through pkg-config and the core's files below.
 APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size simavr pkg-config \
-	arduino-builder qemu-system-arm
+	arduino-builder qemu-system-arm node npm chromium chromedriver
+# Packages not installed when their command is already there from another source
+# (a Node.js from elsewhere brings its own npm, which Debian's npm package conflicts with).
+APT_KEPT_IF_PRESENT := node=nodejs npm=npm
 ARDUINO_HARDWARE := /usr/share/arduino/hardware
 
 CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)
@@ -33,7 +37,12 @@ FIRMWARE_ELF := build/firmware/LabanFirmware/LabanFirmware.ino.elf
 # The firmware at 1 Mbaud, for the firmware benchmark (sim/board/probes/LabanFast).
 FAST_ELF := build/firmware/LabanFast/LabanFast.ino.elf
 FIRMWARE_SOURCES := $(shell find src examples/LabanFirmware -type f) library.properties library.json tools/firmware.sh
-PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
+# The page of laban view (web/, docs/view.md): three.js and esbuild from web/package-lock.json,
+# bundled into the package's static folder (git-ignored) before the package is built.
+VIEW_STATIC := python/laban/view/static
+VIEW_BUNDLE := $(VIEW_STATIC)/view.js
+WEB_SOURCES := web/package.json web/package-lock.json web/build.mjs web/index.html web/style.css $(wildcard web/src/*.js)
+PACKAGE_SOURCES := $(VIEW_BUNDLE) $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
 	CMakeLists.txt pyproject.toml
 
 .PHONY: demo test bench setup sim firmware test-c test-arm test-targets test-lint test-python clean
@@ -58,8 +67,10 @@ $(STAMPS)/apt: Makefile
 	if [ -n "$$missing" ]; then \
 	  echo "Installing system packages (missing:$$missing)"; \
 	  sudo=""; [ "$$(id -u)" -eq 0 ] || sudo="sudo"; \
+	  packages=" $(APT_PACKAGES) "; for pair in $(APT_KEPT_IF_PRESENT); do \
+	    command -v $${pair%%=*} >/dev/null && packages="$${packages/ $${pair#*=} / }"; done; \
 	  $$sudo apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq --no-install-recommends $(APT_PACKAGES); \
+	  DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq --no-install-recommends $$packages; \
 	fi
 	@mkdir -p $(STAMPS) && touch $@
 
@@ -70,6 +81,10 @@ $(STAMPS)/venv: pyproject.toml | $(STAMPS)/apt
 	$(BIN)/python -m pip install --quiet $$($(BIN)/python -c \
 	  'import tomllib; print(" ".join(tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
 	@mkdir -p $(STAMPS) && touch $@
+
+$(VIEW_BUNDLE): $(WEB_SOURCES) $(STAMPS)/apt
+	cd web && npm ci --no-audit --no-fund --loglevel=error && npm run --silent build
+	@touch $@
 
 # `pip install .` builds laban._core from the C sources (scikit-build-core + nanobind);
 # the dependencies, with the test tools, come from pyproject.toml.

@@ -26,7 +26,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
@@ -36,6 +36,9 @@ from numpy.typing import NDArray
 from ..logfile import ACCEL, EULER, FORMAT_VERSION, GYRO, MAG, MAGIC, TRUTH, UNITS
 from .protocol import Attitude, Line, ProtocolError, RawSample, SequenceCheck, command, parse_line
 from .record import Capability, raw_to_log
+
+if TYPE_CHECKING:
+    from ..twin.board import Simulation
 
 __all__ = ["RecordError", "RecordSummary", "Recorder", "open_port", "record"]
 
@@ -92,11 +95,15 @@ def open_port(
     rate: float = DEFAULT_RATE,
     firmware: str | Path | None = None,
     mangle: Callable[[bytes], bytes] | None = None,
+    simulation: Simulation | None = None,
+    realtime: bool = False,
 ) -> Iterator[Port]:
     """The board's serial port, opened with pyserial. "sim": the real firmware in the
     simulated board (its twin doing `scenario` for `duration` s and a margin for the
-    boot, at `rate`, the fusion rate the recorder asks for: one burst per sample)
-    behind a pty; `mangle` is the bridge's test hook on each line it sends."""
+    boot, at `rate`, the fusion rate the recorder asks for: one burst per sample, or the
+    twin `simulation` made by the caller) behind a pty; `mangle` is the bridge's test
+    hook on each line it sends; `realtime` keeps simulated time to the wall clock (a
+    live view) instead of running as fast as the program reads."""
     bridge = None
     truth: TruthSource | None = None
     path = port
@@ -106,8 +113,11 @@ def open_port(
         from .sim import SimBoard
 
         elf = Path(firmware) if firmware is not None else find_firmware()
-        simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
-        board = SimBoard(elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_warned(elf))
+        if simulation is None:
+            simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
+        board = SimBoard(
+            elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_warned(elf), realtime=realtime
+        )
         bridge = SimBridge(board, mangle=mangle)
         truth = SimTruth(simulation)
         path = bridge.path
