@@ -98,7 +98,11 @@ def test_the_field_check_warns_only_when_the_field_is_off(tumble: tuple[twin.Sim
     good.add(log.mag[:200], log.acc[:200])
     verdict = good.message()
     assert verdict is not None and not verdict["disturbed"], verdict
-    assert verdict["magnitude_ut"] == pytest.approx(expected.field_ut, rel=0.02)
+    assert verdict["magnitude_ut"] == pytest.approx(expected.field_ut, rel=0.02) and verdict["reasons"] == []
+    good.field_used = False  # the board's ATT flag: its estimator did not take the field
+    held = good.message()
+    assert held is not None and not held["disturbed"] and held["field_used"] is False and held["advice"] == ""
+    assert "not using the field" in held["reasons"][0]
     # up from the twin's uncalibrated accelerometer: its offsets (tenths of m/s²) tilt it by 1-2°
     assert verdict["dip_deg"] == pytest.approx(expected.dip_deg, abs=3.0)
     # The same readings on an uncalibrated board: tens of µT of hard iron.

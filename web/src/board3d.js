@@ -5,6 +5,7 @@ import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { nwu, sceneQuaternion, earthQuaternion } from "./frames.js";
 import { label } from "./labels.js";
+import { stage } from "./stage.js";
 
 function arrow(direction, color, text) {
   const group = new THREE.Group();
@@ -82,11 +83,7 @@ function ground() {
 export class Board3D {
   constructor(element) {
     this.element = element;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(window.devicePixelRatio || 1);
-    element.appendChild(this.renderer.domElement);
-    this.scene = new THREE.Scene();
-    this.camera = new THREE.PerspectiveCamera(40, 1, 0.1, 100);
+    Object.assign(this, stage(element, 100));
     this.camera.position.copy(nwu(-4.6, -3.3, 2.9)); // south-east of the board, above it
     this.camera.lookAt(0, 0, 0);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);

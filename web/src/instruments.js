@@ -3,6 +3,20 @@
 // the heading is under the lubber line at the top; the truth, when known, in orange).
 const RAD = Math.PI / 180;
 
+/** A triangle pointing outward at `radius` from the centre, turned by `degrees` (clockwise). */
+function pointer(g, degrees, radius, color) {
+  g.save();
+  g.rotate(degrees * RAD);
+  g.fillStyle = color;
+  g.beginPath();
+  g.moveTo(0, -radius);
+  g.lineTo(-7, -radius + 12);
+  g.lineTo(7, -radius + 12);
+  g.closePath();
+  g.fill();
+  g.restore();
+}
+
 export function drawAttitude(canvas, roll, pitch) {
   const g = canvas.getContext("2d");
   const w = canvas.width, h = canvas.height, r = Math.min(w, h) / 2 - 6;
@@ -51,16 +65,7 @@ export function drawAttitude(canvas, roll, pitch) {
     g.lineTo(Math.cos(t) * r, Math.sin(t) * r);
     g.stroke();
   }
-  g.save();
-  g.rotate(-(roll || 0) * RAD);
-  g.fillStyle = "#ffeb3b";
-  g.beginPath();
-  g.moveTo(0, -r + 16);
-  g.lineTo(-7, -r + 28);
-  g.lineTo(7, -r + 28);
-  g.closePath();
-  g.fill();
-  g.restore();
+  pointer(g, -(roll || 0), r - 16, "#ffeb3b");
   // the board's symbol
   g.strokeStyle = "#ffeb3b";
   g.lineWidth = 4;
@@ -113,18 +118,7 @@ export function drawCompass(canvas, heading, truth) {
     }
     g.restore();
   }
-  if (truth != null) {
-    g.save();
-    g.rotate(truth * RAD);
-    g.fillStyle = "#ffb74d";
-    g.beginPath();
-    g.moveTo(0, -r + 40);
-    g.lineTo(-7, -r + 54);
-    g.lineTo(7, -r + 54);
-    g.closePath();
-    g.fill();
-    g.restore();
-  }
+  if (truth != null) pointer(g, truth, r - 40, "#ffb74d");
   g.restore();
   // lubber line and the board's outline, fixed
   g.fillStyle = "#ffeb3b";

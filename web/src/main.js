@@ -67,13 +67,13 @@ function onField(m) {
   const banner = $("disturbance");
   $("field").textContent =
     `field ${fmt(m.magnitude_ut, " µT")} (expected ${fmt(m.expected_ut, " µT")}) · dip ${fmt(m.dip_deg)} (expected ${fmt(m.expected_dip_deg)})`;
-  if (m.disturbed) {
+  if (m.disturbed || m.field_used === false) {
     banner.innerHTML = "";
     const head = document.createElement("strong");
-    head.textContent = m.calibrated ? "Magnetic disturbance: " : "Heading not trustworthy: ";
+    head.textContent = !m.disturbed ? "Heading held by the gyroscope: " : m.calibrated ? "Magnetic disturbance: " : "Heading not trustworthy: ";
     banner.append(head, document.createTextNode(m.reasons.join("; ") + (m.advice ? " — " + m.advice : "")));
     banner.classList.remove("hidden");
-    banner.classList.toggle("bad", m.calibrated);
+    banner.classList.toggle("bad", m.disturbed && m.calibrated);
   } else {
     banner.classList.add("hidden");
   }

@@ -4,17 +4,14 @@
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { label } from "./labels.js";
+import { stage } from "./stage.js";
 
 const MAX_POINTS = 4000;
 
 export class Sphere {
   constructor(element) {
     this.element = element;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(window.devicePixelRatio || 1);
-    element.appendChild(this.renderer.domElement);
-    this.scene = new THREE.Scene();
-    this.camera = new THREE.PerspectiveCamera(40, 1, 0.1, 50);
+    Object.assign(this, stage(element, 50));
     this.camera.up.set(0, 0, 1); // body Z up
     this.camera.position.set(2.6, 2.0, 1.6);
     this.camera.lookAt(0, 0, 0);

@@ -74,7 +74,9 @@ class FieldCheck:
             self._acc.append(a)
 
     def message(self) -> Message | None:
-        """The `field` message: magnitude and dip now, expected, and the verdict."""
+        """The `field` message: magnitude and dip now, expected, and the verdict: `disturbed`
+        when they are off by more than the estimator's tolerance, `reasons` for people
+        (with the board's own flag), `advice` on what to do."""
         if len(self._mag) < 5:
             return None
         corrected = apply_calibration(self.hard_iron, self.soft_iron, np.array(self._mag))
@@ -96,10 +98,11 @@ class FieldCheck:
             limit = float(np.degrees(self.tolerance))
             if abs(dip_deg - expected.dip_deg) > limit:
                 reasons.append(f"its dip is {dip_deg:.1f}° where the Earth's is {expected.dip_deg:.1f}°")
+        disturbed = bool(reasons)
         if self.field_used is False:
             reasons.append("the board's estimator is not using the field (disturbed, or not yet proven by a turn)")
         advice = ""
-        if reasons:
+        if disturbed:
             advice = (
                 "calibrate the magnetometer (the calibration panel)"
                 if not self.calibrated
@@ -113,7 +116,8 @@ class FieldCheck:
             "expected_dip_deg": _number(expected.dip_deg, 2),
             "tolerance_percent": _number(100 * self.tolerance, 1),
             "calibrated": self.calibrated,
-            "disturbed": bool(reasons),
+            "disturbed": disturbed,  #: the field's magnitude or dip is off
+            "field_used": self.field_used,  #: the board's flag 1 (None: no heading, or not known)
             "reasons": reasons,
             "advice": advice,
         }
