@@ -107,9 +107,9 @@ def test_the_page_shows_the_boards_heading_following_the_twins_truth(chromium: w
         warnings.filterwarnings("ignore", message=".*over the Uno's.*")
         with ViewServer(source, port=0) as server:
             chromium.get(server.url)
-            deadline = time.monotonic() + 30.0
+            deadline = time.monotonic() + 90.0  # a guard against a hang (about 20 s on an idle machine)
             while not shown or shown[-1][0] < shown[0][0] + WATCH_S * DEFAULT_RATE:
-                assert time.monotonic() < deadline, f"the page showed {len(shown)} headings in 30 s: {source.error}"
+                assert time.monotonic() < deadline, f"the page showed {len(shown)} headings in 90 s: {source.error}"
                 state = chromium.execute_script(READ)
                 if state["sample"] and state["text"].endswith("°"):
                     sample, heading = int(state["sample"]), float(state["text"].rstrip("°"))

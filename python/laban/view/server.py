@@ -16,11 +16,10 @@ import json
 import threading
 from importlib import resources
 from pathlib import Path
-from typing import Any
 
 from aiohttp import WSMsgType, web
 
-from .messages import Message, parse_request
+from .messages import Message, board, parse_request
 from .sources import Source
 
 #: Messages kept for a page that connects later (the last of each of these types).
@@ -125,7 +124,7 @@ class ViewServer:
                 try:
                     self.source.requests.put(parse_request(json.loads(message.data)))
                 except ValueError as error:  # json.JSONDecodeError is one
-                    await socket.send_json({"type": "board", "level": "err", "text": f"request refused: {error}"})
+                    await socket.send_str(json.dumps(board("err", f"request refused: {error}")))
         finally:
             sender.cancel()
             self.hub.pages.discard(page)
@@ -141,8 +140,7 @@ class ViewServer:
         await self._runner.setup()
         site = web.TCPSite(self._runner, self.host, self.port)
         await site.start()
-        server: Any = site._server
-        self.port = int(server.sockets[0].getsockname()[1])
+        self.port = int(self._runner.addresses[0][1])  # the one chosen for port 0
 
     def _main(self) -> None:
         asyncio.set_event_loop(self._loop)

@@ -11,7 +11,7 @@ import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -31,6 +31,9 @@ from .disturbance import Expected, FieldCheck
 from .messages import Message
 from .sphere import SphereSession
 from .upload import UploadError, calibration_line_from_cal, upload_calibration
+
+if TYPE_CHECKING:
+    from ..twin.board import Simulation
 
 FloatArray = NDArray[np.float64]
 Emit = Callable[[Message], None]
@@ -163,7 +166,7 @@ class BoardSource(Source):
         duration: float = 300.0,
         setup: str = "gy521+gy271",
         firmware: str | Path | None = None,
-        simulation: Any = None,
+        simulation: Simulation | None = None,
         place: dict[str, Any] | None = None,
     ) -> None:
         super().__init__()
