@@ -11,6 +11,7 @@ import json
 import socket
 import time
 import warnings
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -204,6 +205,28 @@ def test_a_log_replays_over_the_websocket_with_its_truth(tmp_path: Path) -> None
     errors = [(m["heading_deg"] + declination - m["truth"]["heading_deg"] + 180) % 360 - 180 for m in attitude[25:]]
     assert np.sqrt(np.mean(np.square(errors))) < 2.0, errors
     assert sum(m["type"] == "raw" for m in got) >= 0.8 * 4.0 * 50
+
+
+def test_a_recorded_logs_own_estimate_is_replayed(tmp_path: Path) -> None:
+    """A log as `laban record` writes it: the board's roll, pitch, heading on the rows of
+    its ATT lines only (25 a second on 50 Hz rows), with their flags."""
+    sim = twin.simulate("tour", 3.0, rate=50.0, seed=4)
+    count = len(sim.log)
+    rng = np.random.default_rng(2)
+    euler = np.full((count, 3), np.nan)
+    rows = np.arange(1, count, 2)  # odd rows: never the ones a fixed stride of the row index picks
+    euler[rows] = rng.uniform([-60, -30, 0], [60, 30, 360], (len(rows), 3))
+    flags = np.full(count, np.nan)
+    flags[rows] = 3
+    path = tmp_path / "recorded.csv"
+    write_log(path, replace(sim.log, euler=euler, extra={"flags": flags}))
+    with ViewServer(LogSource(path, speed=6.0), port=0) as server:
+        got = asyncio.run(_collect(server.url.replace("http", "ws") + "ws", 5.0))
+    attitude = [m for m in got if m["type"] == "attitude"]
+    assert len(attitude) >= 0.8 * len(rows), len(attitude)
+    for m in attitude:
+        assert m["sample"] in set(rows.tolist()) and m["flags"] == 3
+        np.testing.assert_allclose([m["roll_deg"], m["pitch_deg"], m["heading_deg"]], euler[m["sample"]], atol=0.006)
 
 
 def test_the_page_and_its_bundle_are_in_the_installed_package() -> None:

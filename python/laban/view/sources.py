@@ -38,6 +38,8 @@ if TYPE_CHECKING:
 FloatArray = NDArray[np.float64]
 Emit = Callable[[Message], None]
 
+#: Estimates a second sent from a log (the board's ATT rate in raw mode).
+ATTITUDE_HZ = 25.0
 #: Wall seconds between field checks and between calibration refits.
 FIELD_PERIOD = 0.5
 FIT_PERIOD = 1.5
@@ -334,23 +336,26 @@ class LogSource(Source):
         log = self.log
         self._emit(hello("log", self.name, self.place, firmware=str(log.meta.get("firmware", "")), can_upload=False))
         raw_every = max(1, round(log.rate_hz / 50.0))
-        att_every = max(1, round(log.rate_hz / 25.0))
+        flags = log.extra.get("flags")
         start = time.monotonic()
         index = 0
         count = len(log)
+        shown = -np.inf  # the time of the last estimate sent: at most 25 a second, rows with one
         while index < count and not self.stopping.is_set():
             self._take_requests()
             now = log.t[0] + (time.monotonic() - start) * self.speed
             stop = int(np.searchsorted(log.t, now, side="right"))
             for i in range(index, stop):
-                heading = self.euler[i, 2]
                 if i % raw_every == 0:
                     mag = None if log.mag is None or not np.all(np.isfinite(log.mag[i])) else log.mag[i]
                     self._emit(messages.raw(i, float(log.t[i]), log.acc[i], log.gyr[i], mag))
-                if i % att_every == 0 and np.isfinite(self.euler[i, 0]):
+                roll, pitch, heading = self.euler[i]
+                if np.isfinite(roll) and log.t[i] - shown >= 0.9 / ATTITUDE_HZ:
+                    shown = log.t[i]
                     truth = self.truth[i] if self.truth is not None else None
                     h = float(heading) if np.isfinite(heading) else None
-                    self._emit(messages.attitude(i, float(log.t[i]), self.euler[i, 0], self.euler[i, 1], h, 1, truth))
+                    flag = int(flags[i]) if flags is not None and np.isfinite(flags[i]) else 0
+                    self._emit(messages.attitude(i, float(log.t[i]), roll, pitch, h, flag, truth))
             if stop > index:
                 self._sensors(log.mag[index:stop] if log.mag is not None else None, log.acc[index:stop])
             index = stop
