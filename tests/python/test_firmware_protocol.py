@@ -46,11 +46,21 @@ def test_capability_keys() -> None:
         ("$LBATT,1,2*G0", "malformed"),
         (framed("XYZ", 1, "1"), "unknown line type"),
         ("Raw:1,2\x003", "control characters"),
+        ("$LBATT,1,\xe9*00", "non-ASCII"),  # a byte of line noise, decoded as latin-1 by the recorder
+        (framed("ATT", 1, "1", "2")[1:], "no '\\$'"),  # its start lost: not a plain line
+        (framed("OK", 65536, "conf"), "beyond 65535"),
     ],
 )
 def test_damaged_lines_are_refused_with_their_cause(text: str, reason: str) -> None:
     with pytest.raises(protocol.ProtocolError, match=reason):
         protocol.parse_line(text)
+
+
+def test_data_lines_with_junk_fields_are_refused_as_protocol_errors() -> None:
+    with pytest.raises(protocol.ProtocolError, match="not a number"):
+        protocol.Attitude.from_line(protocol.parse_line(framed("ATT", 1, "1", "x", "2", "", "0")))
+    with pytest.raises(protocol.ProtocolError, match="not a count"):
+        protocol.RawSample.from_line(protocol.parse_line(framed("RAW", 1, *["1"] * 7, "", "", "", "")))
 
 
 def test_plain_lines_pass_through() -> None:

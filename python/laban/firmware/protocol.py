@@ -22,7 +22,11 @@ UPLOAD_CHUNK = 32
 #: Sequence numbers wrap from 65535 to 0.
 SEQUENCE_MODULO = 65536
 
-_FRAMED = re.compile(r"^\$LB([A-Z]+),(\d{1,5})(,[^*$]*)?\*([0-9A-F]{2})$")
+_FRAMED = re.compile(r"^\$LB([A-Z]+),([0-9]{1,5})(,[^*$]*)?\*([0-9A-F]{2})$")
+#: What a framed line may hold: printable ASCII (docs/protocol.md: no control characters).
+_PRINTABLE = re.compile(r"^[\x20-\x7e]*$")
+#: The `*HH` end of a framed line, on a line that has lost its `$`.
+_CHECKSUM_END = re.compile(r"\*[0-9A-Fa-f]{2}$")
 
 
 class ProtocolError(ValueError):
@@ -54,7 +58,11 @@ def parse_line(text: str) -> Line:
     if not text.startswith("$"):
         if "\x00" in text or any(ord(c) < 32 for c in text):
             raise ProtocolError(f"plain line with control characters: {text!r}")
+        if _CHECKSUM_END.search(text):
+            raise ProtocolError(f"line with a checksum but no '$' (its start damaged or lost): {text[:60]!r}")
         return Line("PLAIN", None, tuple(text.split(",")), text)
+    if not _PRINTABLE.match(text):
+        raise ProtocolError(f"line with a control or non-ASCII character: {text[:60]!r}")
     match = _FRAMED.match(text)
     if match is None:
         if "*" not in text:
@@ -67,6 +75,8 @@ def parse_line(text: str) -> Line:
         raise ProtocolError(f"checksum {expected} does not match the line's {actual:02X}: {text[:60]!r}")
     if kind not in LINE_TYPES:
         raise ProtocolError(f"unknown line type {kind!r}: {text[:60]!r}")
+    if int(sequence) >= SEQUENCE_MODULO:
+        raise ProtocolError(f"sequence number {sequence} beyond {SEQUENCE_MODULO - 1}: {text[:60]!r}")
     fields = tuple(rest[1:].split(",")) if rest else ()
     return Line(kind, int(sequence), fields, text)
 
@@ -98,7 +108,10 @@ class Attitude:
         if line.kind != "ATT" or len(line.fields) != 5:
             raise ProtocolError(f"not an attitude line with 5 fields: {line.text!r}")
         sample, roll, pitch, heading, flags = line.fields
-        return cls(int(sample), float(roll), float(pitch), float(heading) if heading else None, int(flags))
+        try:
+            return cls(int(sample), float(roll), float(pitch), float(heading) if heading else None, int(flags))
+        except ValueError as error:
+            raise ProtocolError(f"attitude line with a field that is not a number ({error}): {line.text!r}") from error
 
 
 @dataclass
@@ -116,8 +129,11 @@ class RawSample:
         if line.kind != "RAW" or len(line.fields) != 11:
             raise ProtocolError(f"not a raw line with 11 fields: {line.text!r}")
         values = line.fields
-        ints = [int(v) for v in values[:8]]
-        mag = tuple(int(v) for v in values[8:]) if values[8] else None
+        try:
+            ints = [int(v) for v in values[:8]]
+            mag = tuple(int(v) for v in values[8:]) if values[8] else None
+        except ValueError as error:
+            raise ProtocolError(f"raw line with a field that is not a count ({error}): {line.text!r}") from error
         return cls(
             ints[0],
             (ints[1], ints[2], ints[3]),
