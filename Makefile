@@ -4,8 +4,8 @@
 #
 #   make demo    the main job on the built-in simulated board
 #   make test    every test: C unit tests (ctest, sanitizers; and on an emulated
-#                Cortex-M3 and Cortex-M4F), cross-target builds, lint and types,
-#                Python tests
+#                Cortex-M3 and Cortex-M4F), the parsers fuzzed (libFuzzer), cross-target
+#                builds, lint and types, Python tests
 #   make firmware  the Arduino firmware and its examples (docs/firmware.md); prints
 #                the main sketch's ELF
 #   make bench   benchmarks, written to docs/benchmarks.md
@@ -20,11 +20,13 @@ STAMPS := build/stamps
 
 APT_PACKAGES := build-essential cmake ninja-build python3 python3-venv python3-dev \
 	gcc-avr avr-libc binutils-avr gcc-arm-none-eabi libnewlib-arm-none-eabi \
-	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm
-# Commands that show the apt packages are present (one per package group); libsimavr-dev
-# and arduino-core-avr (no command) are checked through pkg-config and the core's files below.
+	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm \
+	clang libclang-rt-dev
+# Commands that show the apt packages are present (one per package group); libsimavr-dev,
+# arduino-core-avr and libclang-rt-dev (libFuzzer; no command) are checked through
+# pkg-config and their files below.
 APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size simavr pkg-config \
-	arduino-builder qemu-system-arm
+	arduino-builder qemu-system-arm clang
 ARDUINO_HARDWARE := /usr/share/arduino/hardware
 
 CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)
@@ -36,12 +38,12 @@ FIRMWARE_SOURCES := $(shell find src examples/LabanFirmware -type f) library.pro
 PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.cpp' -o -name '*.h' -o -name py.typed) \
 	CMakeLists.txt pyproject.toml
 
-.PHONY: demo test bench setup sim firmware test-c test-arm test-targets test-lint test-python clean
+.PHONY: demo test bench setup sim firmware test-c test-arm test-fuzz test-targets test-lint test-python clean
 
 demo: $(STAMPS)/package
 	$(BIN)/laban demo
 
-test: test-c test-arm test-targets test-lint test-python
+test: test-c test-arm test-fuzz test-targets test-lint test-python
 
 bench: $(STAMPS)/package $(STAMPS)/bench-deps sim
 	$(BIN)/python benchmarks/run.py --output docs/benchmarks.md
@@ -55,6 +57,8 @@ $(STAMPS)/apt: Makefile
 	$(PYTHON) -c 'import venv, ensurepip' 2>/dev/null || missing="$$missing python3-venv"; \
 	pkg-config --exists simavr 2>/dev/null || missing="$$missing libsimavr-dev"; \
 	test -f $(ARDUINO_HARDWARE)/arduino/avr/platform.txt || missing="$$missing arduino-core-avr"; \
+	ls "$$(clang -print-resource-dir 2>/dev/null)"/lib/linux/libclang_rt.fuzzer-*.a >/dev/null 2>&1 || \
+	  missing="$$missing libclang-rt-dev"; \
 	if [ -n "$$missing" ]; then \
 	  echo "Installing system packages (missing:$$missing)"; \
 	  sudo=""; [ "$$(id -u)" -eq 0 ] || sudo="sudo"; \
@@ -226,6 +230,18 @@ test-c: $(STAMPS)/apt
 	cmake -S . -B build/c -G Ninja -DCMAKE_BUILD_TYPE=Debug -DLABAN_SANITIZE=ON >/dev/null
 	cmake --build build/c
 	ctest --test-dir build/c --output-on-failure
+
+# The firmware's parsers fuzzed on the host (tests/fuzz, README's Tests): the command
+# reader and parser, the number reader, the $LBCAL parser and the whole input path of
+# LabanDevice, built with clang's libFuzzer, ASan and UBSan, FUZZ_SECONDS each (two at a
+# time), from the seed corpus in tests/fuzz/corpus with a fixed seed. Any crash,
+# sanitizer report, leak, broken invariant or input running over 10 s fails the target.
+FUZZERS := fuzz_command fuzz_number fuzz_cal_text fuzz_device
+FUZZ_SECONDS ?= 20
+test-fuzz: $(STAMPS)/apt
+	cmake -S . -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLABAN_FUZZ=ON >/dev/null
+	cmake --build build/fuzz
+	tests/fuzz/run.sh --seconds $(FUZZ_SECONDS) --jobs 2 build/fuzz $(FUZZERS)
 
 test-arm: $(ARM_PROGRAMS)
 	tests/arm/run.sh --timeout $(ARM_TIMEOUT) $(foreach cpu,$(ARM_CPUS),--machine $(ARM_MACHINE_$(cpu)) \
