@@ -12,11 +12,16 @@ would stop the run; the parser is a regular expression without nested repetition
 from __future__ import annotations
 
 from functools import reduce
+from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from laban.calibration import Calibration, CalibrationError
 from laban.firmware import protocol
+
+#: A real upload line (laban calibrate's, tests/fuzz/corpus: its first byte is the fuzzer's options).
+UPLOAD = (Path(__file__).parents[1] / "fuzz" / "corpus" / "cal_text" / "calibrate-v2").read_bytes()[1:].decode().strip()
 
 BOUNDED = settings(
     max_examples=200, derandomize=True, database=None, deadline=None, suppress_health_check=[HealthCheck.too_slow]
@@ -183,3 +188,20 @@ def test_sequence_gaps_are_counted_across_the_wrap(first: int, steps: list[int])
         assert check.feed(protocol.parse_line(framed("ATT", sequence, []))) == step - 1
         lost, gaps = lost + step - 1, gaps + (step > 1)
     assert (check.lost, len(check.gaps), check.resets) == (lost, gaps, resets)
+
+
+@BOUNDED
+@given(st.data())
+def test_a_garbled_upload_line_is_read_or_refused_with_a_reason(data: st.DataObject) -> None:
+    # The host reads $LBCAL lines with the firmware's C parser (through laban._core) to
+    # check an upload: whatever the line holds, a Calibration or a CalibrationError.
+    start = data.draw(st.integers(0, len(UPLOAD)), label="start")
+    stop = data.draw(st.integers(start, min(len(UPLOAD), start + 8)), label="stop")
+    insert = data.draw(st.binary(max_size=8), label="inserted").decode("latin-1")
+    line = UPLOAD[:start] + insert + UPLOAD[stop:]
+    try:
+        calibration = Calibration.from_upload_line(line)
+    except CalibrationError as error:
+        assert "refused" in str(error)
+    else:
+        assert calibration.flags() & ~0x1F == 0
