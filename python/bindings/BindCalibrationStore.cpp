@@ -78,6 +78,25 @@ void BindCalibrationStore(nb::module_ &module) {
         nb::arg("data"), nb::arg("crc") = 0xFFFF, "CRC-16/CCITT-FALSE of data, from crc (LabanCalStoreCrc16).");
 
     module.def(
+        "calibration_fingerprint",
+        [](const std::string &line) {
+            LabanCalText parser;
+            LabanCalTextBegin(&parser);
+            for (const char c : line + "\n") {
+                LabanCalTextPush(&parser, c);
+            }
+            const LabanCalibrationSet *const set = LabanCalTextGetSet(&parser);
+            if (set == nullptr) {
+                throw nb::value_error(("$LBCAL line refused: " + CalTextMessage(parser)).c_str());
+            }
+            return LabanCalStoreFingerprint(set);
+        },
+        nb::arg("line"),
+        "The fingerprint the board reports for the calibration of a $LBCAL line (LabanCalStoreFingerprint of the "
+        "set the firmware's parser reads from it: CRC-16/CCITT-FALSE of its flags and 38 float32). Raises "
+        "ValueError with the parser's reason.");
+
+    module.def(
         "eeprom_save_line",
         [](nb::bytes image, const unsigned base, const std::string &line) {
             LabanCalText parser;

@@ -3,11 +3,11 @@ still period, accelerometer offset/scale/misalignment, magnetometer hard and sof
 iron, each with the figures that say whether to trust it (docs/calibration.md)."""
 
 from .accelerometer import AccelerometerCalibration, calibrate_accelerometer
-from .calfile import Calibration
+from .calfile import Calibration, save_calibration
 from .errors import CalibrationError
 from .gyroscope import GyroscopeCalibration, calibrate_gyroscope
 from .magnetometer import MagnetometerCalibration, calibrate_magnetometer
-from .session import Place, Result, calibrate_log, report, resolve_place
+from .session import Place, Result, calibrate_log, place_at, report, resolve_place
 
 __all__ = [
     "AccelerometerCalibration",
@@ -21,6 +21,8 @@ __all__ = [
     "calibrate_gyroscope",
     "calibrate_log",
     "calibrate_magnetometer",
+    "place_at",
     "report",
     "resolve_place",
+    "save_calibration",
 ]

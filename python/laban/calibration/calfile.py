@@ -232,6 +232,19 @@ class Calibration:
         body = f"LBCAL,{VERSION}," + str(self.flags()) + "," + ",".join(f"{v:.7g}" for v in values)
         return f"${body}*{checksum(body):02X}"
 
+    def fingerprint(self) -> int:
+        """The fingerprint a board reports once it holds this calibration (its OK after an
+        upload, its CAL line's crc): the C store's CRC of the float32 set the firmware's
+        parser reads from upload_line(), so equal means equal bit for bit.
+
+        Raises:
+            CalibrationError: the board would refuse the line.
+        """
+        try:
+            return int(_core.calibration_fingerprint(self.upload_line()))
+        except ValueError as error:
+            raise CalibrationError(str(error)) from error
+
     @classmethod
     def from_upload_line(cls, line: str) -> Calibration:
         """The calibration a ``$LBCAL`` line holds, read by the firmware's own parser.
@@ -300,6 +313,24 @@ class Calibration:
             "",
         ]
         return "\n".join(lines)
+
+
+def save_calibration(calibration: Calibration, output: str | Path) -> tuple[Calibration, list[Path], bool]:
+    """Writes CAL.json (merged into the file if it exists: the parts calibrated now
+    replace the old ones), CAL.h (constants for a sketch) and CAL.txt (the upload line),
+    as `laban calibrate` writes them. Returns the calibration written, the three paths,
+    and whether an existing file was merged."""
+    output = Path(output)
+    merged = output.exists()
+    if merged:
+        calibration = Calibration.read(output).merged(calibration)
+    calibration.write(output)
+    stem = output.name.removesuffix(".json")
+    header = output.with_name(stem + ".h")
+    header.write_text(calibration.c_header())
+    line = output.with_name(stem + ".txt")
+    line.write_text(calibration.upload_line() + "\n")
+    return calibration, [output, header, line], merged
 
 
 def c_float(value: float) -> str:

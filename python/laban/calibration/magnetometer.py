@@ -71,7 +71,7 @@ class MagnetometerCalibration:
         return apply_calibration(self.hard_iron, self.soft_iron, mag)
 
 
-def _advice_for_faces(faces: list[str], inclination_deg: float | None) -> str:
+def advice_for_faces(faces: list[str], inclination_deg: float | None) -> str:
     dip = abs(inclination_deg) if inclination_deg is not None else 60.0
     where = "below" if inclination_deg is None or inclination_deg >= 0 else "above"
     sides = ", ".join(faces)
@@ -139,7 +139,7 @@ def calibrate_magnetometer(
         ) from error
     corrected = apply_calibration(fit.centre, fit.matrix, points)
     cover: Coverage = coverage(corrected[fit.inliers])
-    advice = _advice_for_faces(cover.missing_faces, inclination_deg) if cover.missing_faces else ""
+    advice = advice_for_faces(cover.missing_faces, inclination_deg) if cover.missing_faces else ""
     uncertainty = fit.uncertainty_percent()
     if (
         cover.percent < MINIMUM_COVERAGE_PERCENT

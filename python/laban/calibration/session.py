@@ -43,16 +43,34 @@ def resolve_place(
     """The field strength and gravity for a calibration: --field-ut, else the WMM at the
     place and date given, else at those in the log's metadata."""
     meta = log.meta
+    if (latitude is None) != (longitude is None):
+        raise CalibrationError("give both --lat and --lon (or neither)")
     lat = latitude if latitude is not None else meta.get("latitude_deg")
     lon = longitude if longitude is not None else meta.get("longitude_deg")
     alt = altitude_km if altitude_km is not None else meta.get("altitude_km", 0.0)
     day = date if date is not None else meta.get("date")
-    if (latitude is None) != (longitude is None):
-        raise CalibrationError("give both --lat and --lon (or neither)")
-    if isinstance(lat, (int, float)) and isinstance(lon, (int, float)):
-        alt_km = float(alt) if isinstance(alt, (int, float)) else 0.0
-        model = earth.magnetic_field(float(lat), float(lon), alt_km, None if day is None else str(day))
-        gravity = earth.gravity(float(lat), alt_km * 1000.0)
+    return place_at(
+        float(lat) if isinstance(lat, (int, float)) else None,
+        float(lon) if isinstance(lon, (int, float)) else None,
+        float(alt) if isinstance(alt, (int, float)) else 0.0,
+        None if day is None else str(day),
+        field_ut,
+    )
+
+
+def place_at(
+    latitude: float | None,
+    longitude: float | None,
+    altitude_km: float = 0.0,
+    date: str | None = None,
+    field_ut: float | None = None,
+) -> Place:
+    """The field (WMM, or `field_ut` µT) and gravity at a latitude and longitude
+    (degrees), a height (km) and a date (YYYY-MM-DD, None: today); with no place,
+    `field_ut` and standard gravity."""
+    if latitude is not None and longitude is not None:
+        model = earth.magnetic_field(latitude, longitude, altitude_km, date)
+        gravity = earth.gravity(latitude, altitude_km * 1000.0)
         strength = field_ut if field_ut is not None else model.total_ut
         source = f"--field-ut {field_ut:g} µT" if field_ut is not None else f"{model.model} {model.total_ut:.2f} µT"
         return Place(
@@ -60,8 +78,8 @@ def resolve_place(
             inclination_deg=model.inclination_deg,
             declination_deg=model.declination_deg,
             gravity_ms2=gravity,
-            description=f"{source} at {float(lat):.4f}°, {float(lon):.4f}°, {model.date}",
-            place={"latitude_deg": float(lat), "longitude_deg": float(lon), "altitude_km": alt_km},
+            description=f"{source} at {latitude:.4f}°, {longitude:.4f}°, {model.date}",
+            place={"latitude_deg": latitude, "longitude_deg": longitude, "altitude_km": altitude_km},
             date=model.date,
         )
     description = f"--field-ut {field_ut:g} µT" if field_ut is not None else "place unknown"

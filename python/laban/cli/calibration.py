@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 
 from .common import friendly_errors, main, with_place
+
+if TYPE_CHECKING:
+    from ..calibration import Calibration as CalibrationType
 
 
 @main.group()
@@ -38,28 +42,14 @@ def _calibrate(
     method: str,
     plot_file: Path | None,
 ) -> None:
-    from ..calibration import Calibration, CalibrationError, calibrate_log, report, resolve_place
+    from ..calibration import calibrate_log, report, resolve_place
     from ..logfile import read_log
 
     log = read_log(log_file)
     place = resolve_place(log, latitude, longitude, altitude_km, date, field_ut)
     result = calibrate_log(log, sensors, place, accel_method=method, source=log_file.name)
     click.echo(report(result))
-    output = output if output is not None else log_file.with_suffix(".cal.json")
-    calibration = result.calibration
-    if output.exists():
-        calibration = Calibration.read(output).merged(calibration)
-        click.echo(f"updated {', '.join(sensors)} in {output}")
-    calibration.write(output)
-    header = output.with_name(output.name.removesuffix(".json") + ".h")
-    header.write_text(calibration.c_header())
-    line = output.with_name(output.name.removesuffix(".json") + ".txt")
-    line.write_text(calibration.upload_line() + "\n")
-    click.echo(f"wrote {output}, {header} and {line}")
-    try:  # the board's own parser, run here: say now what the board would refuse
-        Calibration.from_upload_line(calibration.upload_line())
-    except CalibrationError as error:
-        click.echo(f"warning: the board will refuse {line}: {error}", err=True)
+    write_files(result.calibration, output if output is not None else log_file.with_suffix(".cal.json"), sensors)
     if plot_file is not None:
         if result.mag is None or log.mag is None:
             raise click.ClickException("--plot draws the magnetometer fit: calibrate mag (or all) to use it")
@@ -67,6 +57,21 @@ def _calibrate(
 
         figure = plots.plot_magnetometer_fit(log.mag, result.mag, f"{log_file.name}: magnetometer calibration")
         click.echo(f"wrote {plots.save(figure, plot_file)}")
+
+
+def write_files(calibration: CalibrationType, output: Path, sensors: tuple[str, ...]) -> CalibrationType:
+    """CAL.json (merged), CAL.h and CAL.txt, said so; warns when the board would refuse the line."""
+    from ..calibration import Calibration, CalibrationError, save_calibration
+
+    calibration, paths, merged = save_calibration(calibration, output)
+    if merged:
+        click.echo(f"updated {', '.join(sensors)} in {output}")
+    click.echo(f"wrote {', '.join(str(p) for p in paths[:-1])} and {paths[-1]}")
+    try:  # the board's own parser, run here: say now what the board would refuse
+        Calibration.from_upload_line(calibration.upload_line())
+    except CalibrationError as error:
+        click.echo(f"warning: the board will refuse {paths[-1]}: {error}", err=True)
+    return calibration
 
 
 def calibrate_command(sensors: tuple[str, ...], name: str, summary: str) -> None:

@@ -92,11 +92,13 @@ def open_port(
     rate: float = DEFAULT_RATE,
     firmware: str | Path | None = None,
     mangle: Callable[[bytes], bytes] | None = None,
+    eeprom: str | Path | None = None,
 ) -> Iterator[Port]:
     """The board's serial port, opened with pyserial. "sim": the real firmware in the
     simulated board (its twin doing `scenario` for `duration` s and a margin for the
     boot, at `rate`, the fusion rate the recorder asks for: one burst per sample)
-    behind a pty; `mangle` is the bridge's test hook on each line it sends."""
+    behind a pty; `mangle` is the bridge's test hook on each line it sends; `eeprom`
+    the simulated board's EEPROM file (read at power-on, written at the end)."""
     bridge = None
     truth: TruthSource | None = None
     path = port
@@ -107,7 +109,7 @@ def open_port(
 
         elf = Path(firmware) if firmware is not None else find_firmware()
         simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
-        board = SimBoard(elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_warned(elf))
+        board = SimBoard(elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_warned(elf), eeprom=eeprom)
         bridge = SimBridge(board, mangle=mangle)
         truth = SimTruth(simulation)
         path = bridge.path
@@ -163,6 +165,8 @@ class Port:
         self.idle = False
         #: The simulated board's bridge (port "sim"), for tests.
         self.bridge: Any = None
+        #: Called with every line parsed (a transcript, a live display).
+        self.listeners: list[Callable[[Line], None]] = []
         #: Why the other end is gone for good (the simulated board), or None.
         self.failure: Callable[[], str | None] = lambda: None
 
@@ -205,6 +209,8 @@ class Port:
             if line.kind == "HELLO":
                 self.banners += 1
             self.sequence.feed(line)
+            for listener in self.listeners:
+                listener(line)
             got.append(line)
         if len(self._buffer) > 4096:  # no line end in 4 kB: not the Laban protocol
             self._buffer.clear()
@@ -344,9 +350,11 @@ def record(
     out: float = DEFAULT_OUT,
     banner_timeout: float = BANNER_TIMEOUT,
     progress: Callable[[RecordSummary], None] | None = None,
+    until: Callable[[], bool] | None = None,
 ) -> RecordSummary:
     """Records `duration` seconds of samples (their own clock: sample index / rate) from
-    an open port into the log `output`; returns the counts. Rows are flushed as they come."""
+    an open port into the log `output`, or until `until()` is true (asked after each
+    batch); returns the counts. Rows are flushed as they come."""
     started = time.monotonic()
     setup = _start(port, rate, out, banner_timeout)
     capability = setup.capability
@@ -458,6 +466,8 @@ def record(
             summary.wall_s = time.monotonic() - started
             if progress is not None:
                 progress(summary)
+            if until is not None and until():
+                done = True
         if pending is not None:
             flush([pending], [pending_att])
     finally:

@@ -6,6 +6,7 @@
 | rotations | slow (3 s) and fast (0.5 s) 90° turns about body X, Y and Z, and full turns about Z |
 | calibration | still 6 s (gyro), then 26 orientations over the sphere held 2.5 s each (accel), turns between (mag) |
 | six-position | each face up in turn, held 4 s (the accelerometer's six-position calibration) |
+| guided | what `laban calibrate --port` asks a person to do: still 8 s, each face and each corner up held 2.5 s, then a tumble |
 | tour | headings 0..360° in 45° steps at several tilts, as a user checks a compass |
 | random | smooth random turns with gentle hand-like accelerations |
 | vibration | slow turns on a vibrating mount (15-60 Hz, several m/s²) |
@@ -94,6 +95,29 @@ def six_position(duration: float, rng: np.random.Generator) -> Trajectory:
         for roll, pitch in SIX_FACES[1:] + SIX_FACES[:1]:
             trajectory.turn_to(orientation(roll, pitch, heading), 2.0).hold(4.0)
     return trajectory
+
+
+#: Seconds of the guided session's still period, of each hold and of each turn between.
+GUIDED_STILL_S, GUIDED_HOLD_S, GUIDED_TURN_S = 8.0, 2.5, 1.5
+#: The guided session's corner holds after the faces (a corner of the board's box up):
+#: with the faces, 14 orientations for the accelerometer's ellipsoid fit.
+GUIDED_CORNERS = tuple(np.array([x, y, z]) / np.sqrt(3.0) for z in (1.0, -1.0) for x in (1.0, -1.0) for y in (1.0, -1.0))
+
+
+def guided(duration: float, rng: np.random.Generator) -> Trajectory:
+    """The guided in-place calibration: still (gyro), the six faces and the eight
+    corners up, each held (accelerometer), then a tumble through random orientations
+    (magnetometer) for the rest of `duration` (at least 15 s)."""
+    heading = float(rng.uniform(0.0, 360.0))
+    trajectory = Trajectory(orientation(0.0, 0.0, heading)).hold(GUIDED_STILL_S)
+    targets = [orientation(roll, pitch, float(rng.uniform(0.0, 360.0))) for roll, pitch in SIX_FACES[1:]]
+    targets += [_facing_up(corner, float(rng.uniform(0.0, 360.0))) for corner in GUIDED_CORNERS]
+    for target in targets:
+        trajectory.turn_to(target, GUIDED_TURN_S).hold(GUIDED_HOLD_S)
+    end = max(duration, trajectory.duration + 15.0)
+    while trajectory.duration < end:
+        trajectory.turn_to(Rotation.random(random_state=rng), float(rng.uniform(1.0, 1.5)))
+    return trajectory.hold(2.0)
 
 
 TOUR_TILTS = ((0.0, 0.0), (20.0, 0.0), (0.0, 20.0), (-25.0, -15.0), (35.0, 25.0), (-15.0, 40.0))
@@ -220,6 +244,7 @@ SCENARIOS: dict[str, Callable[[float, np.random.Generator], Motion]] = {
     "rotations": rotations,
     "calibration": calibration,
     "six-position": six_position,
+    "guided": guided,
     "tour": tour,
     "random": random,
     "vibration": vibration,
