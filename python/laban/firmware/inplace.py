@@ -18,6 +18,7 @@ motions while the same code guides, records, fits and uploads.
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -97,10 +98,8 @@ class InPlaceCalibration:
 
     def _listen(self, line: Line) -> None:
         if line.kind == "RAW" and self._capability is not None:
-            try:
+            with contextlib.suppress(ProtocolError, ValueError):  # the recorder counts it as corrupt
                 self._pending.append(RawSample.from_line(line))
-            except (ProtocolError, ValueError):
-                pass  # the recorder counts it as corrupt
         elif line.kind in TRANSCRIPT_KINDS:
             self.outcome.transcript.append(line)
             if line.kind == "CAP" and line.keys().get("mode") == "raw":

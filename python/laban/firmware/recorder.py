@@ -109,7 +109,8 @@ def open_port(
 
         elf = Path(firmware) if firmware is not None else find_firmware()
         simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
-        board = SimBoard(elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_warned(elf), eeprom=eeprom)
+        flash = flash_size_warned(elf)
+        board = SimBoard(elf, setup, simulation=simulation, at_end="hold", flash_size=flash, eeprom=eeprom)
         bridge = SimBridge(board, mangle=mangle)
         truth = SimTruth(simulation)
         path = bridge.path

@@ -75,7 +75,8 @@ def send_upload_line(port: Port, text: str, timeout: float = ANSWER_TIMEOUT) -> 
             return is_answer or line.kind == "HELLO" or (line.kind == "ACK" and not last)
 
         try:
-            got, _ = port.wait(accept, timeout, f"answer to the calibration upload (piece {index + 1} of {len(chunks)})")
+            what = f"answer to the calibration upload (piece {index + 1} of {len(chunks)})"
+            got, _ = port.wait(accept, timeout, what)
         except RecordError as error:
             raise UploadError(f"{error}: is the Laban firmware running, and not busy? try again") from None
         if got.kind == "HELLO":

@@ -6,7 +6,7 @@
 | rotations | slow (3 s) and fast (0.5 s) 90° turns about body X, Y and Z, and full turns about Z |
 | calibration | still 6 s (gyro), then 26 orientations over the sphere held 2.5 s each (accel), turns between (mag) |
 | six-position | each face up in turn, held 4 s (the accelerometer's six-position calibration) |
-| guided | what `laban calibrate --port` asks a person to do: still 8 s, each face and each corner up held 2.5 s, then a tumble |
+| guided | what `laban calibrate --port` asks for: still 8 s, each face and corner up held 2.5 s, then a tumble |
 | tour | headings 0..360° in 45° steps at several tilts, as a user checks a compass |
 | random | smooth random turns with gentle hand-like accelerations |
 | vibration | slow turns on a vibrating mount (15-60 Hz, several m/s²) |
@@ -101,7 +101,9 @@ def six_position(duration: float, rng: np.random.Generator) -> Trajectory:
 GUIDED_STILL_S, GUIDED_HOLD_S, GUIDED_TURN_S = 8.0, 2.5, 1.5
 #: The guided session's corner holds after the faces (a corner of the board's box up):
 #: with the faces, 14 orientations for the accelerometer's ellipsoid fit.
-GUIDED_CORNERS = tuple(np.array([x, y, z]) / np.sqrt(3.0) for z in (1.0, -1.0) for x in (1.0, -1.0) for y in (1.0, -1.0))
+GUIDED_CORNERS = tuple(
+    np.array([x, y, z]) / np.sqrt(3.0) for z in (1.0, -1.0) for x in (1.0, -1.0) for y in (1.0, -1.0)
+)
 
 
 def guided(duration: float, rng: np.random.Generator) -> Trajectory:
