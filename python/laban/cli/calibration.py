@@ -3,21 +3,30 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import click
 
+from .board_calibration import with_board_options
 from .common import friendly_errors, main, with_place
 
 if TYPE_CHECKING:
     from ..calibration import Calibration as CalibrationType
 
 
-@main.group()
-def calibrate() -> None:
-    """Calibrates the gyroscope, accelerometer and magnetometer from a log.
+@main.group(invoke_without_command=True)
+@with_board_options
+@with_place
+@click.pass_context
+@friendly_errors
+def calibrate(ctx: click.Context, port: str | None, **options: Any) -> None:
+    """Calibrates the gyroscope, accelerometer and magnetometer, of a board in place or from a log.
 
     \b
+    laban calibrate --port PORT [--lat --lon --date] [-o CAL.json]
+                                guided, on the board: still, faces, tumble; the fit;
+                                the upload to its EEPROM, read back bit for bit
+    laban calibrate --port sim  the same on the simulated board (its twin does the motions)
     laban calibrate gyro LOG    bias from a still period (found, not assumed)
     laban calibrate accel LOG   offset, scale, misalignment from still orientations
     laban calibrate mag LOG     hard and soft iron, m_c = A (m - b), at the local field
@@ -27,7 +36,23 @@ def calibrate() -> None:
     sketch) and CAL.txt (the line the firmware's calibration upload takes), and
     prints the figures that say whether to trust the fit. A fit that cannot be
     trusted is refused with the reason and what to do.
+
+    With --port the session tells what to do as it records (how long still, which
+    face next, where to turn for the magnetometer's coverage), stops when there is
+    enough, fits, writes the files, uploads the calibration in acknowledged pieces,
+    checks the board's fingerprint of it against the host's, resets the board and
+    checks again.
     """
+    if ctx.invoked_subcommand is not None:
+        if port is not None:
+            raise click.UsageError("--port calibrates a board in place: give it without gyro, accel, mag or all")
+        return
+    if port is None:
+        click.echo(ctx.get_help())
+        return
+    from .board_calibration import calibrate_board
+
+    calibrate_board(port, **options)
 
 
 def _calibrate(
