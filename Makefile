@@ -2,7 +2,7 @@
 # packages as root, a .venv/ with the package built from source), then runs.
 # Re-running skips every step whose inputs did not change.
 #
-#   make demo    the main job on the built-in simulated board
+#   make demo    the main job: the real firmware on the simulated board (out/demo/index.html)
 #   make test    every test: C unit tests (ctest, sanitizers; and on an emulated
 #                Cortex-M3 and Cortex-M4F), cross-target builds, lint and types,
 #                Python tests
@@ -38,7 +38,10 @@ PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.
 
 .PHONY: demo test bench setup sim firmware test-c test-arm test-targets test-lint test-python clean
 
-demo: $(STAMPS)/package
+# The real firmware on the simulated board: the ELF (kept even while it does not fit the
+# Uno: the harness then gives the simulated part more flash, laban.firmware.sim.flash_size_for)
+# and laban-board.
+demo: $(STAMPS)/package $(SIM_BUILD)/laban-board $(FIRMWARE_ELF)
 	$(BIN)/laban demo
 
 test: test-c test-arm test-targets test-lint test-python

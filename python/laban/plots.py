@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from .calibration.magnetometer import MagnetometerCalibration
 from .evaluation.metrics import ErrorSeries, ErrorSummary
-from .geometry import euler_from_quaternion
+from .geometry import euler_from_quaternion, wrap_180
 from .logfile import Log
 
 AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
@@ -240,4 +240,27 @@ def plot_group_bars(groups: Mapping[str, Mapping[str, ErrorSummary]], title: str
     ax.grid(axis="y", which="both", alpha=0.3)
     ax.legend(fontsize=8, ncol=3)
     ax.set_title(title)
+    return figure
+
+
+def plot_headings(
+    t: NDArray[np.float64], truth: NDArray[np.float64], series: Mapping[str, NDArray[np.float64]], title: str
+) -> Figure:
+    """Heading against time (truth and each series, degrees 0..360) and each series'
+    error against the truth (wrapped into ±180°)."""
+    figure, axes = plt.subplots(2, 1, sharex=True, figsize=(11, 6), layout="constrained")
+    _wrapped_line(axes[0], t, truth, color="k", lw=2.0, label="truth")
+    for name, heading in series.items():
+        error = wrap_180(heading - truth)
+        rms = float(np.sqrt(np.nanmean(error**2)))
+        _wrapped_line(axes[0], t, heading, lw=0.9, label=name)
+        axes[1].plot(t, error, lw=0.9, label=f"{name} (RMS {rms:.2f}°)")
+    axes[0].set_ylabel("heading (°)")
+    axes[0].set_ylim(0, 360)
+    axes[1].set_ylabel("heading error (°)")
+    axes[1].set_xlabel("time (s)")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=8)
+    figure.suptitle(title)
     return figure

@@ -59,7 +59,7 @@ def test_demo_errors_against_truth(tmp_path):
 
 
 def test_demo_command_prints_the_report(tmp_path):
-    output = run("demo", "--duration", "20", "--seed", "2", "--out", str(tmp_path))
+    output = run("demo", "--twin-only", "--duration", "20", "--seed", "2", "--out", str(tmp_path))
     assert output.exit_code == 0
     for words in ("tilt-compensated heading, WMM declination", "estimator laban", "estimator smooth", "Plots:"):
         assert words in output.output

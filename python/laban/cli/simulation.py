@@ -15,7 +15,9 @@ from .common import friendly_errors, main, with_place
 
 @main.command()
 @click.option(
-    "--duration", default=60.0, show_default=True, type=click.FloatRange(min=10.0, max=600.0), help="Seconds."
+    "--duration",
+    type=click.FloatRange(min=10.0, max=600.0),
+    help="Seconds of the compass tour (default 40 on the board, 60 with --twin-only).",
 )
 @click.option("--seed", default=1, show_default=True, type=int, help="Seed of the motion and the board's errors.")
 @click.option(
@@ -24,25 +26,37 @@ from .common import friendly_errors, main, with_place
     default=Path("out/demo"),
     show_default=True,
     type=click.Path(file_okay=False, path_type=Path),
-    help="Directory for the plots.",
+    help="Directory for the logs, plots and index.html.",
 )
+@click.option("--twin-only", is_flag=True, help="The host-side demo on the twin alone (no firmware, seconds).")
 @friendly_errors
-def demo(duration: float, seed: int, output: Path) -> None:
-    """Calibrates a simulated board and checks its attitude and compass against the truth.
+def demo(duration: float | None, seed: int, output: Path, twin_only: bool) -> None:
+    """The seed's whole workflow on the real firmware in the simulated board, no hardware.
 
-    At Hanoi on today's date the digital twin's MPU6050 + HMC5883L (with realistic
-    offsets, scale and cross-axis errors, hard and soft iron) does a calibration
-    tumble and then a compass tour through headings 0..360° at several tilts. Laban
-    calibrates the board from the tumble (gyroscope, accelerometer, magnetometer),
-    then prints the tour's roll, pitch and heading errors against the truth: the
-    seed's one-shot formulas and the tilt-compensated heading, with and without the
-    World Magnetic Model's declination, and the estimators seed, laban and smooth;
-    calibrated and uncalibrated. Plots go to --out.
+    The firmware's ELF runs on a simulated ATmega328P with a virtual GY-87 (MPU6050 +
+    HMC5883L with realistic offsets, scale and cross-axis errors, hard and soft iron)
+    at Hanoi on today's date. Over its serial port: the boot and the sensors it found,
+    a compass tour uncalibrated, the guided calibration (gyroscope still period,
+    faces and corners, magnetometer tumble with coverage), the fit and its quality
+    figures, the upload to EEPROM checked bit for bit, a reset, and the same tour
+    calibrated. Printed: the board's heading against the truth before and after, and
+    the host's formulas (level and tilt-compensated, with and without declination)
+    and estimators on the board's samples. Logs, plots and a self-contained
+    index.html go to --out. Needs the firmware ELF and laban-board (make demo builds
+    them). --twin-only runs the older host-side demo on the twin alone.
     """
-    from .. import demo as demo_module
-
     click.echo(f"laban {__version__} demo")
-    click.echo(demo_module.report(demo_module.run(duration=duration, seed=seed, output=output)))
+    if twin_only:
+        from .. import demo as demo_module
+
+        result = demo_module.run(duration=duration or 60.0, seed=seed, output=output)
+        click.echo(demo_module.report(result))
+        return
+    from .. import board_demo
+
+    board = board_demo.run(output, seed=seed, tour_s=duration or board_demo.TOUR_S, say=click.echo)
+    click.echo("")
+    click.echo(board_demo.summary(board))
 
 
 @main.command()

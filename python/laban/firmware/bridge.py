@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from ..twin.board import Simulation
 from .protocol import RawSample
-from .sim import LARGE_FLASH, UNO_FLASH, SimBoard, SimBoardEndedError, flash_size_for, program_size
+from .sim import LARGE_FLASH, UNO_FLASH, SimBoard, SimBoardEndedError, SimBoardError, flash_size_for, program_size
 
 __all__ = ["SimBridge", "SimTruth", "find_firmware", "flash_size_warned"]
 
@@ -130,6 +130,9 @@ class SimBridge:
         self._stop.set()
         if self._thread is not None:
             self._thread.join(timeout=10.0)
+        if self.board.ended is None and self.error is None:  # unplugged: its EEPROM file is written
+            with contextlib.suppress(SimBoardError, OSError):
+                self.board.stop()
         self.board.close()
         for fd in (self._master, self._slave):
             with contextlib.suppress(OSError):
