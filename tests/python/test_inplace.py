@@ -1,0 +1,185 @@
+"""In-place calibration (`laban calibrate --port`) and the demo on the real firmware.
+
+The guidance is checked on the twin's own samples (host only). The rest runs the real
+firmware ELF in the simulated board behind a pseudo-terminal, through the code that
+talks to hardware: the demo's library function (short tours) does the guided session,
+the upload, the reset and the tours before and after, scored against the twin's truth;
+an upload's read-back, a damaged piece and a wrong checksum are checked on a board that
+already holds a calibration."""
+
+from __future__ import annotations
+
+import binascii
+import shutil
+import struct
+import warnings
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from calibration_lines import random_calibration
+from firmware_sim import FIRMWARE, require_built
+from laban import _core, board_demo
+from laban.calibration import Calibration, CalibrationError, calibrate_log
+from laban.calibration.guidance import Guidance
+from laban.cli import main
+from laban.firmware.recorder import open_port
+from laban.firmware.upload import read_calibration, send_upload_line, upload_calibration, wait_for_board
+from laban.logfile import Log
+from laban.twin import simulate
+
+
+def reference_fingerprint(line: str) -> int:
+    """CRC-16/CCITT-FALSE (binascii) of the flags byte and the 38 float32 the parser reads."""
+    data = _core.parse_calibration_line(line)
+    names = ("gyro_bias", "gyro_matrix", "accel_offset", "accel_matrix", "hard_iron", "soft_iron")
+    floats = [float(x) for name in names for x in np.ravel(np.asarray(data[name], dtype=np.float64))]
+    floats += [float(data[name]) for name in ("declination_deg", "field_ut")]  # type: ignore[arg-type]
+    flags = data["flags"]
+    assert isinstance(flags, int)
+    return binascii.crc_hqx(struct.pack("<B38f", flags, *floats), 0xFFFF)
+
+
+def test_the_hosts_fingerprint_is_the_crc_of_the_parsed_floats() -> None:
+    rng = np.random.default_rng(40)
+    seen = set()
+    for _ in range(20):
+        calibration = random_calibration(rng)
+        assert calibration.fingerprint() == reference_fingerprint(calibration.upload_line())
+        seen.add(calibration.fingerprint())
+    assert len(seen) == 20
+    bad = random_calibration(rng)
+    bad.soft_iron = np.zeros((3, 3))
+    with pytest.raises(CalibrationError, match="refused"):
+        bad.fingerprint()
+
+
+def _chunks(log: Log, rows: int) -> Iterator[Log]:
+    for start in range(0, len(log), rows):
+        part = slice(start, start + rows)
+        yield Log(t=log.t[part], gyr=log.gyr[part], acc=log.acc[part], mag=None if log.mag is None else log.mag[part])
+
+
+def test_the_guidance_follows_the_stages_and_stops_when_the_fit_has_enough() -> None:
+    session = simulate("guided", 80.0, rate=50.0, seed=6)
+    guidance = Guidance(field_ut=float(session.log.meta["field_ut"]))  # type: ignore[arg-type]
+    stages = []
+    for part in _chunks(session.log, 25):
+        step = guidance.add(part)
+        if not stages or stages[-1] != step.stage:
+            stages.append(step.stage)
+        if guidance.done:
+            break
+    assert stages == ["still", "faces", "tumble", "done"]
+    step = guidance.step
+    assert len(step.faces) == 6 and step.orientations >= guidance.orientations
+    assert step.seconds < 80.0 - 5.0, "it stops before the tumble runs out"
+    # what the guidance counted is what the fit finds in the same samples
+    upto = session.log.t <= session.log.t[0] + step.seconds
+    log = Log(t=session.log.t[upto], gyr=session.log.gyr[upto], acc=session.log.acc[upto], mag=session.log.mag[upto],
+              meta=session.log.meta)  # fmt: skip
+    result = calibrate_log(log)
+    assert result.mag is not None and result.accel is not None
+    assert result.accel.quality.orientations >= guidance.orientations
+    assert abs(result.mag.quality.coverage_percent - step.coverage_percent) < 10.0
+
+
+def test_the_guidance_names_the_sides_not_yet_turned_along_the_field() -> None:
+    """Turned only flat (the tour's level headings), the field's directions in the body
+    make a ring 32° below the horizon: the top must still be pointed along the field."""
+    session = simulate("tour", 17.0, rate=50.0, seed=2)
+    assert session.log.truth is not None
+    guidance = Guidance(still_s=1.0, field_ut=float(session.log.meta["field_ut"]))  # type: ignore[arg-type]
+    step = guidance.add(session.log)
+    assert step.stage == "faces" and step.faces == ("top (+Z, parts side)",)
+    assert step.coverage_percent < 30.0
+    assert "top (+Z, parts side)" in step.turn_to
+    assert "nose" in step.message  # the next face to hold up
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory: pytest.TempPathFactory) -> board_demo.BoardDemo:
+    require_built()
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+        return board_demo.run(tmp_path_factory.mktemp("demo"), seed=3, tour_s=20.0, firmware=FIRMWARE)
+
+
+def test_the_demo_calibrates_the_board_and_its_heading_improves_against_the_truth(demo: board_demo.BoardDemo) -> None:
+    outcome = demo.calibration
+    assert [step.stage for step in outcome.steps][:1] == ["still"] and outcome.steps[-1].stage == "done"
+    assert outcome.before is not None and outcome.before.source == "defaults"
+    # the read-back: the board's answer, its CAL line and, after a reset, again: the host's fingerprint
+    assert outcome.upload is not None and outcome.after_reset is not None and outcome.calibration is not None
+    assert outcome.upload.answered == outcome.upload.stored.crc == outcome.after_reset.crc
+    assert outcome.after_reset.crc == reference_fingerprint(outcome.calibration.upload_line())
+    assert outcome.verified
+    assert outcome.upload.acks == len(outcome.calibration.upload_line()) // 32
+    # the board's own heading on the same tour, before and after, against the twin's truth
+    before, after = demo.board_rows
+    assert demo.before.meta["calibration"] == "defaults" and demo.after.meta["calibration"] == "eeprom"
+    assert after.rms()[2] < 1.5 and after.maximum()[2] < 4.0
+    assert before.rms()[2] > 5 * after.rms()[2]
+    # the host's formulas on the board's samples: tilt compensation and calibration matter
+    tilt = demo.row("formulas, tilt-compensated heading, WMM declination")
+    assert tilt.rms()[2] < 2.0
+    assert demo.row("formulas, tilt-compensated heading, WMM declination, uncalibrated").rms()[2] > 3 * tilt.rms()[2]
+    # the banner and the sensors found, as the board said them
+    kinds = [line.kind for line in demo.transcript]
+    assert kinds[0] == "HELLO" and "CAP" in kinds
+    assert any("HMC5883L@1E-bypass" in line.text for line in demo.transcript if line.kind == "CAP")
+
+
+def test_the_demo_writes_a_self_contained_report(demo: board_demo.BoardDemo) -> None:
+    assert demo.report_path is not None
+    page = demo.report_path.read_text(encoding="utf-8")
+    assert page.count('src="data:image/png;base64,') == len(demo.figures) == 2
+    assert "$LBHELLO," in page and "$LBCAP," in page and "verified bit for bit" in page
+    before, after = demo.board_rows
+    assert f"{after.rms()[2]:.2f}" in page and f"{before.rms()[2]:.2f}" in page
+    for name in ("calibration.json", "calibration.h", "calibration.txt"):
+        assert (demo.output / name).is_file()
+    written = Calibration.read(demo.output / "calibration.json")
+    assert written.fingerprint() == demo.calibration.after_reset.crc  # type: ignore[union-attr]
+
+
+def test_a_damaged_piece_or_a_wrong_checksum_is_refused_and_the_old_calibration_kept(
+    demo: board_demo.BoardDemo, tmp_path: Path
+) -> None:
+    eeprom = tmp_path / "board.eeprom"
+    shutil.copy(demo.output / "board.eeprom", eeprom)
+    old = demo.calibration.after_reset
+    assert old is not None
+    new = random_calibration(np.random.default_rng(9))
+    line = new.upload_line()
+    damaged = line[:40] + ("1" if line[40] != "1" else "2") + line[41:]  # a digit of a number changed
+    body, _ = line.rsplit("*", 1)
+    wrong = f"{body}*{(int(line[-2:], 16) ^ 0x01):02X}"
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+        with open_port("sim", scenario="static", duration=20.0, seed=3, firmware=FIRMWARE, eeprom=eeprom) as port:
+            wait_for_board(port)
+            assert read_calibration(port).crc == old.crc
+            for text in (damaged, wrong):
+                answer, _ = send_upload_line(port, text)
+                assert answer.kind == "ERR" and answer.fields[0] == "cal", answer
+                assert "checksum" in answer.text.lower()
+                kept = read_calibration(port)
+                assert (kept.source, kept.crc) == ("eeprom", old.crc)
+            done = upload_calibration(port, new)
+            assert done.verified and done.stored.crc == reference_fingerprint(line) != old.crc
+
+
+def test_calibrate_port_needs_a_place_and_no_subcommand(tmp_path: Path) -> None:
+    runner = CliRunner()
+    result = runner.invoke(main, ["calibrate", "--port", str(tmp_path / "ttyNONE")])
+    assert result.exit_code == 1 and "--lat and --lon" in result.output
+    result = runner.invoke(main, ["calibrate", "--port", str(tmp_path / "ttyNONE"), "--lat", "21", "--lon", "105"])
+    assert result.exit_code == 1 and "no serial port" in result.output and "Traceback" not in result.output
+    result = runner.invoke(main, ["calibrate", "--port", "sim", "gyro", str(tmp_path / "x.csv")])
+    assert result.exit_code == 2 and "without gyro" in result.output
+    result = runner.invoke(main, ["calibrate"])
+    assert result.exit_code == 0 and "laban calibrate --port PORT" in result.output
