@@ -41,7 +41,7 @@ PACKAGE_SOURCES := $(CORE_SOURCES) $(shell find python -name '*.py' -o -name '*.
 # The real firmware on the simulated board: the ELF (kept even while it does not fit the
 # Uno: the harness then gives the simulated part more flash, laban.firmware.sim.flash_size_for)
 # and laban-board.
-demo: $(STAMPS)/package $(SIM_BUILD)/laban-board $(FIRMWARE_ELF)
+demo: $(STAMPS)/package build/sim/laban-board $(FIRMWARE_ELF)
 	$(BIN)/laban demo
 
 test: test-c test-arm test-targets test-lint test-python

@@ -197,7 +197,11 @@ def _figures(demo: BoardDemo) -> list[Path]:
 
 
 def _table(rows: list[AngleErrors]) -> list[tuple[str, float, float, float, float]]:
-    return [(row.name, *row.rms(), row.maximum()[2]) for row in rows]  # type: ignore[misc]
+    table = []
+    for row in rows:
+        roll, pitch, heading = (float(x) for x in row.rms())
+        table.append((row.name, roll, pitch, heading, float(row.maximum()[2])))
+    return table
 
 
 def summary(demo: BoardDemo) -> str:

@@ -19,7 +19,7 @@ if TYPE_CHECKING:
 @with_place
 @click.pass_context
 @friendly_errors
-def calibrate(ctx: click.Context, port: str | None, **options: Any) -> None:
+def calibrate(ctx: click.Context, /, port: str | None, **options: Any) -> None:
     """Calibrates the gyroscope, accelerometer and magnetometer, of a board in place or from a log.
 
     \b
