@@ -90,6 +90,7 @@ def simulate(
       rotations             slow and fast turns about each axis
       calibration           6 s still, then the all-orientations tumble
       six-position          each face up in turn (the accelerometer's method)
+      guided                what laban calibrate --port asks for: still, faces and corners, tumble
       tour                  headings 0..360 at several tilts (a compass check)
       random                smooth random motion
       vibration             slow turns on a vibrating mount
