@@ -23,13 +23,14 @@ from click.testing import CliRunner
 from calibration_lines import random_calibration
 from firmware_sim import FIRMWARE, require_built
 from laban import _core, board_demo
-from laban.calibration import Calibration, CalibrationError, calibrate_log
+from laban.calibration import Calibration, CalibrationError, calibrate_log, place_at
 from laban.calibration.guidance import Guidance
 from laban.cli import main
+from laban.firmware.inplace import InPlaceCalibration
 from laban.firmware.recorder import open_port
 from laban.firmware.upload import read_calibration, send_upload_line, upload_calibration, wait_for_board
-from laban.logfile import Log
-from laban.twin import simulate
+from laban.logfile import Log, read_log
+from laban.twin import DEFAULT_PLACE, simulate
 
 
 def reference_fingerprint(line: str) -> int:
@@ -171,6 +172,25 @@ def test_a_damaged_piece_or_a_wrong_checksum_is_refused_and_the_old_calibration_
                 assert (kept.source, kept.crc) == ("eeprom", old.crc)
             done = upload_calibration(port, new)
             assert done.verified and done.stored.crc == reference_fingerprint(line) != old.crc
+
+
+def test_a_session_cut_short_is_refused_and_nothing_is_uploaded(tmp_path: Path) -> None:
+    """25 s of the guided session: still and a few faces, no tumble. The fit refuses it
+    with the reason, the board keeps its defaults, the recording stays."""
+    require_built()
+    log = tmp_path / "short.csv"
+    place = place_at(*DEFAULT_PLACE)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+        with open_port("sim", scenario="guided", duration=25.0, seed=3, firmware=FIRMWARE) as port:
+            session = InPlaceCalibration(port, log, place, max_seconds=25.0)
+            with pytest.raises(CalibrationError, match="orientations") as refused:
+                session.run()
+            assert session.outcome.upload is None
+            assert read_calibration(port).source == "defaults"
+    assert session.outcome.steps[-1].stage == "faces"
+    assert "hold it still" in str(refused.value)
+    assert len(read_log(log)) == session.outcome.recording.rows > 1000
 
 
 def test_calibrate_port_needs_a_place_and_no_subcommand(tmp_path: Path) -> None:
