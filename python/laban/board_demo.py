@@ -35,8 +35,9 @@ import numpy as np
 
 from . import plots
 from .calibration import Calibration, place_at, report, save_calibration
+from .calibration.guidance import Step
 from .demo import START_UP_S, AngleErrors, _errors, _estimates, _estimator_rows, _formula_rows
-from .firmware.inplace import InPlaceCalibration, InPlaceOutcome
+from .firmware.inplace import InPlaceCalibration, InPlaceOutcome, changed_step
 from .firmware.protocol import Line
 from .firmware.recorder import RecordSummary, open_port, record
 from .geometry import euler_from_quaternion
@@ -125,9 +126,14 @@ def run(
         def save(calibration: Calibration) -> Calibration:
             return save_calibration(calibration, output / "calibration.json")[0]
 
-        outcome = session.run(save=save)
-    for step in outcome.steps:
-        tell(f"   {step.line()}")
+        shown: list[Step] = []
+
+        def show(step: Step) -> None:  # the guidance, live, whenever it asks for something else
+            if not shown or changed_step(shown[-1], step):
+                shown.append(step)
+                tell(f"   {step.line()}")
+
+        outcome = session.run(show=show, save=save)
     tell(f"3. The board powered off and on, the same {tour_s:g} s tour with its calibration from EEPROM")
     after, second, _ = _tour(output, "tour-after", seed, setup, eeprom, firmware, tour_s)
     board_rows = [

@@ -78,7 +78,7 @@ def calibrate_board(
 
     from ..calibration import CalibrationError, place_at, report
     from ..calibration.guidance import Step
-    from ..firmware.inplace import InPlaceCalibration
+    from ..firmware.inplace import InPlaceCalibration, changed_step
     from ..firmware.recorder import RecordError, open_port
     from ..firmware.upload import UploadError
     from ..twin import DEFAULT_PLACE
@@ -104,7 +104,7 @@ def calibrate_board(
         f"it slowly; recording to {log_file} (at most {seconds:g} s)"
     )
     bar = tqdm(total=100, unit="%", desc="still", disable=None, leave=False, bar_format="{desc} {bar} {postfix}")
-    said: list[str] = []
+    said: list[Step] = []
 
     def show(step: Step) -> None:
         bar.set_description_str(f"{step.stage:>6}")
@@ -114,9 +114,8 @@ def calibrate_board(
             f"coverage {step.coverage_percent:.0f} %",
             refresh=True,
         )
-        text = step.message if step.stage != "tumble" else f"tumble: {', '.join(step.turn_to[:1]) or 'every way'}"
-        if not said or said[-1] != text:
-            said.append(text)
+        if not said or changed_step(said[-1], step):
+            said.append(step)
             bar.write(f"{step.stage}: {step.message} (coverage {step.coverage_percent:.0f} %)")
 
     def save(calibration: Any) -> Any:

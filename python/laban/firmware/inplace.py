@@ -31,7 +31,7 @@ from .record import Capability, raw_to_log
 from .recorder import Port, RecordSummary, record
 from .upload import BoardCalibration, Upload, UploadError, read_calibration, reset_board, upload_calibration
 
-__all__ = ["InPlaceCalibration", "InPlaceOutcome"]
+__all__ = ["InPlaceCalibration", "InPlaceOutcome", "changed_step"]
 
 #: Kinds of line kept in the session's transcript (the board's own words, not its data).
 TRANSCRIPT_KINDS = ("HELLO", "INFO", "WARN", "ERR", "CAP", "CAL", "OK")
@@ -114,7 +114,7 @@ class InPlaceCalibration:
                 return
             samples, self._pending = self._pending, []
             step = self.guidance.add(raw_to_log(samples, self._capability))
-            if not steps or _changed(steps[-1], step):
+            if not steps or changed_step(steps[-1], step):
                 steps.append(step)
             if show is not None:
                 show(step)
@@ -174,7 +174,7 @@ class InPlaceCalibration:
         return self.outcome
 
 
-def _changed(before: Step, now: Step) -> bool:
+def changed_step(before: Step, now: Step) -> bool:
     """The guidance asks for something else (in the tumble: its stage and first side)."""
     if now.stage == "tumble" == before.stage:
         return now.turn_to[:1] != before.turn_to[:1]
