@@ -303,6 +303,19 @@ class Calibration:
         body = f"LBCAL,{VERSION}," + str(self.flags()) + "," + ",".join(f"{v:.7g}" for v in values)
         return f"${body}*{checksum(body):02X}"
 
+    def fingerprint(self) -> int:
+        """The fingerprint a board reports once it holds this calibration (its OK after an
+        upload, its CAL line's crc): the C store's CRC of the float32 set the firmware's
+        parser reads from upload_line(), so equal means equal bit for bit.
+
+        Raises:
+            CalibrationError: the board would refuse the line.
+        """
+        try:
+            return int(_core.calibration_fingerprint(self.upload_line()))
+        except ValueError as error:
+            raise CalibrationError(str(error)) from error
+
     @classmethod
     def from_upload_line(cls, line: str) -> Calibration:
         """The calibration a ``$LBCAL`` line holds, read by the firmware's own parser.
@@ -371,6 +384,36 @@ class Calibration:
             "",
         ]
         return "\n".join(lines)
+
+
+def calibration_files(output: str | Path) -> tuple[Path, Path, Path]:
+    """CAL.json and, beside it, CAL.h (constants for a sketch) and CAL.txt (the upload line)."""
+    output = Path(output)
+    stem = output.name.removesuffix(".json")
+    return output, output.with_name(stem + ".h"), output.with_name(stem + ".txt")
+
+
+def save_calibration(calibration: Calibration, output: str | Path) -> tuple[Calibration, list[Path], bool]:
+    """Writes CAL.json (merged into the file if it exists: the parts calibrated now
+    replace the old ones), CAL.h and CAL.txt, as `laban calibrate` writes them, each
+    atomically, after checking the result by the board's own rules (nothing written
+    when it would refuse it). Returns the calibration written, the three paths, and
+    whether an existing file was merged.
+
+    Raises:
+        CalibrationError: the board would refuse the calibration (nothing written).
+    """
+    from ..outputs import write_text
+
+    output, header, line = calibration_files(output)
+    merged = output.is_file()
+    if merged:
+        calibration = Calibration.read(output).merged(calibration)
+    calibration.check(f"{output}: not written")  # the board's own rules, before anything is written
+    calibration.write(output)
+    write_text(header, calibration.c_header())
+    write_text(line, calibration.upload_line() + "\n")
+    return calibration, [output, header, line], merged
 
 
 def c_float(value: float) -> str:

@@ -3,18 +3,30 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
+from .board_calibration import with_board_options
 from .common import finite, friendly_errors, main, output_option, require_whole_place, with_place
 
+if TYPE_CHECKING:
+    from ..calibration import Calibration as CalibrationType
 
-@main.group()
-def calibrate() -> None:
-    """Calibrates the gyroscope, accelerometer and magnetometer from a log.
+
+@main.group(invoke_without_command=True)
+@with_board_options
+@with_place("--port sim: the twin's place (Hanoi); a board: none, give it or --field-ut")
+@click.pass_context
+@friendly_errors
+def calibrate(ctx: click.Context, /, port: str | None, **options: Any) -> None:
+    """Calibrates the gyroscope, accelerometer and magnetometer, of a board in place or from a log.
 
     \b
+    laban calibrate --port PORT [--lat --lon --date] [-o CAL.json]
+                                guided, on the board: still, faces, tumble; the fit;
+                                the upload to its EEPROM, read back bit for bit
+    laban calibrate --port sim  the same on the simulated board (its twin does the motions)
     laban calibrate gyro LOG    bias from a still period (found, not assumed)
     laban calibrate accel LOG   offset, scale, misalignment from still orientations
     laban calibrate mag LOG     hard and soft iron, m_c = A (m - b), at the local field
@@ -24,14 +36,23 @@ def calibrate() -> None:
     sketch) and CAL.txt (the line the firmware's calibration upload takes), and
     prints the figures that say whether to trust the fit. A fit that cannot be
     trusted is refused with the reason and what to do.
+
+    With --port the session tells what to do as it records (how long still, which
+    face next, where to turn for the magnetometer's coverage), stops when there is
+    enough, fits, writes the files, uploads the calibration in acknowledged pieces,
+    checks the board's fingerprint of it against the host's, resets the board and
+    checks again.
     """
+    if ctx.invoked_subcommand is not None:
+        if port is not None:
+            raise click.UsageError("--port calibrates a board in place: give it without gyro, accel, mag or all")
+        return
+    if port is None:
+        click.echo(ctx.get_help())
+        return
+    from .board_calibration import calibrate_board
 
-
-def _outputs(log_file: Path, output: Path | None) -> tuple[Path, Path, Path]:
-    """CAL.json (default LOG.cal.json), CAL.h and CAL.txt beside it."""
-    output = output if output is not None else log_file.with_suffix(".cal.json")
-    stem = output.name.removesuffix(".json")
-    return output, output.with_name(stem + ".h"), output.with_name(stem + ".txt")
+    calibrate_board(port, **options)
 
 
 def _calibrate(
@@ -46,12 +67,14 @@ def _calibrate(
     method: str = "ellipsoid",
     plot_file: Path | None = None,
 ) -> None:
-    from ..calibration import Calibration, calibrate_log, report, resolve_place
+    from ..calibration import calibrate_log, report, resolve_place
     from ..logfile import read_log
-    from ..outputs import check_outputs, write_text
+    from ..outputs import check_outputs
 
     require_whole_place(latitude, longitude)
-    output, header, line = _outputs(log_file, output)
+    from ..calibration import calibration_files
+
+    output, header, line = calibration_files(output if output is not None else log_file.with_suffix(".cal.json"))
     check_outputs([output, header, line, plot_file], [log_file])
     log = read_log(log_file)
     place = resolve_place(log, latitude, longitude, altitude_km, date, field_ut)
@@ -60,15 +83,7 @@ def _calibrate(
         log, sensors, place, accel_method=method, source=log_file.name, keep_going=len(sensors) > 1, progress=True
     )
     click.echo(report(result))
-    calibration = result.calibration
-    if output.is_file():
-        calibration = Calibration.read(output).merged(calibration)
-        click.echo(f"updated {', '.join(sensors)} in {output}")
-    calibration.check(f"{output}: not written")  # the board's own rules, before anything is written
-    calibration.write(output)
-    write_text(header, calibration.c_header())
-    write_text(line, calibration.upload_line() + "\n")
-    click.echo(f"wrote {output}, {header} and {line}")
+    write_files(result.calibration, output, sensors)
     if plot_file is not None and "mag" not in result.refused:
         if result.mag is None or log.mag is None:
             raise click.ClickException("--plot draws the magnetometer fit: calibrate mag (or all) to use it")
@@ -98,6 +113,18 @@ plot_option = click.option(
     type=click.Path(dir_okay=False, path_type=Path),
     help="Magnetometer fit figure (PNG/SVG/PDF).",
 )
+
+
+def write_files(calibration: CalibrationType, output: Path, sensors: tuple[str, ...]) -> CalibrationType:
+    """CAL.json (merged), CAL.h and CAL.txt, said so; refused (nothing written) when the
+    board would refuse the calibration."""
+    from ..calibration import save_calibration
+
+    calibration, paths, merged = save_calibration(calibration, output)
+    if merged:
+        click.echo(f"updated {', '.join(sensors)} in {output}")
+    click.echo(f"wrote {', '.join(str(p) for p in paths[:-1])} and {paths[-1]}")
+    return calibration
 
 
 def calibrate_command(sensors: tuple[str, ...], name: str, summary: str) -> None:

@@ -33,7 +33,7 @@ from .common import friendly_errors, main, with_place
 )
 @click.option("--port-http", default=8765, show_default=True, type=click.IntRange(0, 65535), help="HTTP port (0: any).")
 @click.option("--open/--no-open", "open_browser", default=False, help="Open the page in the default browser.")
-@with_place
+@with_place("the log's place; --port sim: the twin's (Hanoi)")
 @friendly_errors
 def view(
     port: str | None,

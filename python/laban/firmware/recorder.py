@@ -97,13 +97,15 @@ def open_port(
     mangle: Callable[[bytes], bytes] | None = None,
     simulation: Simulation | None = None,
     realtime: bool = False,
+    eeprom: str | Path | None = None,
 ) -> Iterator[Port]:
     """The board's serial port, opened with pyserial. "sim": the real firmware in the
     simulated board (its twin doing `scenario` for `duration` s and a margin for the
     boot, at `rate`, the fusion rate the recorder asks for: one burst per sample, or the
     twin `simulation` made by the caller) behind a pty; `mangle` is the bridge's test
     hook on each line it sends; `realtime` keeps simulated time to the wall clock (a
-    live view) instead of running as fast as the program reads."""
+    live view) instead of running as fast as the program reads; `eeprom` the simulated
+    board's EEPROM file (read at power-on, written at the end)."""
     bridge = None
     truth: TruthSource | None = None
     path = port
@@ -115,8 +117,9 @@ def open_port(
         elf = Path(firmware) if firmware is not None else find_firmware()
         if simulation is None:
             simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
+        flash = flash_size_warned(elf)
         board = SimBoard(
-            elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_warned(elf), realtime=realtime
+            elf, setup, simulation=simulation, at_end="hold", flash_size=flash, realtime=realtime, eeprom=eeprom
         )
         bridge = SimBridge(board, mangle=mangle)
         truth = SimTruth(simulation)
@@ -173,6 +176,8 @@ class Port:
         self.idle = False
         #: The simulated board's bridge (port "sim"), for tests.
         self.bridge: Any = None
+        #: Called with every line parsed (a transcript, a live display).
+        self.listeners: list[Callable[[Line], None]] = []
         #: Why the other end is gone for good (the simulated board), or None.
         self.failure: Callable[[], str | None] = lambda: None
 
@@ -215,6 +220,8 @@ class Port:
             if line.kind == "HELLO":
                 self.banners += 1
             self.sequence.feed(line)
+            for listener in self.listeners:
+                listener(line)
             got.append(line)
         if len(self._buffer) > 4096:  # no line end in 4 kB: not the Laban protocol
             self._buffer.clear()
@@ -354,9 +361,11 @@ def record(
     out: float = DEFAULT_OUT,
     banner_timeout: float = BANNER_TIMEOUT,
     progress: Callable[[RecordSummary], None] | None = None,
+    until: Callable[[], bool] | None = None,
 ) -> RecordSummary:
     """Records `duration` seconds of samples (their own clock: sample index / rate) from
-    an open port into the log `output`; returns the counts. Rows are flushed as they come."""
+    an open port into the log `output`, or until `until()` is true (asked after each
+    batch); returns the counts. Rows are flushed as they come."""
     started = time.monotonic()
     setup = _start(port, rate, out, banner_timeout)
     capability = setup.capability
@@ -468,6 +477,8 @@ def record(
             summary.wall_s = time.monotonic() - started
             if progress is not None:
                 progress(summary)
+            if until is not None and until():
+                done = True
         if pending is not None:
             flush([pending], [pending_att])
     finally:
