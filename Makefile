@@ -20,11 +20,11 @@ STAMPS := build/stamps
 
 APT_PACKAGES := build-essential cmake ninja-build python3 python3-venv python3-dev \
 	gcc-avr avr-libc binutils-avr gcc-arm-none-eabi libnewlib-arm-none-eabi \
-	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm
+	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm avrdude
 # Commands that show the apt packages are present (one per package group); libsimavr-dev
 # and arduino-core-avr (no command) are checked through pkg-config and the core's files below.
 APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size simavr pkg-config \
-	arduino-builder qemu-system-arm
+	arduino-builder qemu-system-arm avrdude
 ARDUINO_HARDWARE := /usr/share/arduino/hardware
 
 CORE_SOURCES := $(wildcard src/core/*.c src/core/*.h)

@@ -139,7 +139,7 @@ def test_a_killed_recording_keeps_every_row_so_far(tmp_path: Path) -> None:
     np.testing.assert_array_equal(np.diff(log.extra["sample"]), 1)
 
 
-def test_a_board_reset_ends_the_recording_with_its_rows(tmp_path: Path) -> None:
+def test_a_board_reset_is_taken_up_and_the_recording_goes_on(tmp_path: Path) -> None:
     path = tmp_path / "reset.csv"
     rows = 0
 
@@ -156,12 +156,16 @@ def test_a_board_reset_ends_the_recording_with_its_rows(tmp_path: Path) -> None:
 
     port: Port
     summary = _quiet(go)
-    assert summary.error is not None and "the board reset (external) during the recording" in summary.error
-    assert summary.resets == 1
+    assert summary.error is None and summary.resets == 1 and summary.reconnects == 0
+    assert any("the board reset (external)" in event for event in summary.events)
     log = read_log(path)
-    assert 50 <= len(log) < SECONDS * DEFAULT_RATE
-    assert log.meta["board_resets"] == 1
-    np.testing.assert_array_equal(np.diff(log.extra["sample"]), 1)
+    assert log.meta["board_resets"] == 1 and "gaps" in log.meta
+    assert len(log) == summary.rows >= SECONDS * DEFAULT_RATE
+    sample = log.extra["sample"].astype(np.int64)
+    restart = np.flatnonzero(np.diff(sample) != 1)
+    assert len(restart) == 1 and sample[restart[0] + 1] < sample[restart[0]], "one restart of the sample index"
+    assert restart[0] + 1 >= 50
+    assert np.all(np.diff(log.t) > 0), "t goes on across the reset"
 
 
 def test_a_missing_port_is_one_clear_line() -> None:

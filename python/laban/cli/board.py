@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import click
@@ -25,6 +26,13 @@ from .common import friendly_errors, main
     "--scenario", default="tour", show_default=True, type=click.Choice(list(SCENARIOS)), help="sim: the motion."
 )
 @click.option("--seed", default=1, show_default=True, type=int, help="sim: the twin's seed.")
+@click.option(
+    "--reconnect",
+    default=30.0,
+    show_default=True,
+    type=click.FloatRange(min=0),
+    help="Seconds to wait for a port that went away (a cable pulled) to come back; 0: stop there.",
+)
 @click.option("--firmware", type=click.Path(dir_okay=False, exists=True, path_type=Path), help="sim: the ELF.")
 @friendly_errors
 def record(
@@ -37,6 +45,7 @@ def record(
     setup: str,
     scenario: str,
     seed: int,
+    reconnect: float,
     firmware: Path | None,
 ) -> None:
     """Records a board's raw samples and its own estimates into a Laban log.
@@ -46,7 +55,10 @@ def record(
     as the board decodes it, with the board's roll, pitch and heading beside it.
     Rows are flushed as they arrive: a crash or a kill loses nothing received.
     Corrupt lines and sequence gaps are counted (at the end and in the log's
-    metadata), never written. --port sim runs the real firmware in the simulated
+    metadata), never written. When the port goes away (the cable pulled) it waits
+    for it to come back (--reconnect), waits for the banner of the board that reset
+    and goes on in the same log, saying so and counting the gap; a board reset with
+    the port open is taken up the same way. --port sim runs the real firmware in the simulated
     board behind a pseudo-terminal and adds the twin's truth columns.
     """
     from tqdm import tqdm
@@ -63,10 +75,15 @@ def record(
             f"{summary.rows} rows, {rate_now:.0f}/s, corrupt {summary.corrupt}, gaps {summary.lost}", refresh=True
         )
 
+    def say(text: str) -> None:
+        bar.write(f"record: {text}", file=sys.stderr)
+
     try:
         options = {"scenario": scenario, "seed": seed, "duration": duration, "setup": setup, "rate": rate}
         with open_port(port, baud, firmware=firmware, **options) as p:  # type: ignore[arg-type]
-            summary = record_log(p, output, duration, rate=rate, out=out_rate, progress=show)
+            summary = record_log(
+                p, output, duration, rate=rate, out=out_rate, progress=show, reconnect=reconnect, say=say
+            )
     except RecordError as error:
         raise click.ClickException(str(error)) from None
     finally:

@@ -14,9 +14,14 @@ from __future__ import annotations
 
 import contextlib
 import os
+import fcntl
 import select
+import struct
 import subprocess
+import tempfile
+import termios
 import threading
+import time
 import tty
 import warnings
 from collections.abc import Callable
@@ -78,6 +83,10 @@ class SimTruth:
         self.truth = truth
         self.offset: int | None = None
 
+    def restart(self) -> None:
+        """The board reset: its sample index starts again, to be tied anew."""
+        self.offset = None
+
     def __call__(self, samples: list[RawSample]) -> NDArray[np.float64]:
         out = np.full((len(samples), 4), np.nan)
         for row, sample in enumerate(samples):
@@ -94,7 +103,9 @@ class SimTruth:
 
 
 class SimBridge:
-    """SimBoard on a pty: `path` is the slave's name, for serial.Serial(path).
+    """SimBoard on a pty: `path` is a symlink to the slave, for serial.Serial(path), that
+    stays the same when the board is unplugged and plugged in again (as a udev
+    /dev/serial/by-id/ name does).
 
     Args:
         board: the SimBoard (not started: start() starts it).
@@ -106,15 +117,64 @@ class SimBridge:
         self.board = board
         self.step = step
         self.mangle = mangle
-        self._master, self._slave = os.openpty()
-        tty.setraw(self._slave)  # no echo, no line editing before the program opens it
-        os.set_blocking(self._master, False)
-        self.path = os.ttyname(self._slave)
+        self._folder = tempfile.mkdtemp(prefix="laban-sim-")
+        self.path = os.path.join(self._folder, "port")
+        self._master, self._slave = -1, -1
+        self._plug()
         self._stop = threading.Event()
         self._reset = threading.Event()
+        self._unplug = threading.Event()
+        self._replug = threading.Event()
+        #: Set by the pump once the cable is out (the pty closed and gone).
+        self.unplugged = threading.Event()
+        #: How many times the cable was pulled.
+        self.pulls = 0
+        self._waiting_open = False
         self._thread: threading.Thread | None = None
         #: Why the pump ended (an exception's text), or None.
         self.error: str | None = None
+
+    def _plug(self) -> None:
+        self._master, self._slave = os.openpty()
+        tty.setraw(self._slave)  # no echo, no line editing before the program opens it
+        # A speed no program asks for: when it changes, a program has opened the port.
+        attributes = termios.tcgetattr(self._slave)
+        attributes[4] = attributes[5] = termios.B50
+        termios.tcsetattr(self._slave, termios.TCSANOW, attributes)
+        os.set_blocking(self._master, False)
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(self.path)
+        os.symlink(os.ttyname(self._slave), self.path)
+
+    def _pull(self) -> None:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(self.path)
+        for fd in (self._master, self._slave):
+            with contextlib.suppress(OSError):
+                os.close(fd)
+        self._master, self._slave = -1, -1
+
+    def unplug(self) -> None:
+        """Pulls the cable (at the pump's next step, once the program has read all that
+        was sent: no line is in flight): the pty closes and its path goes away, the
+        program's reads fail, and the board is off (its simulated time stands still)."""
+        self._unplug.set()
+
+    def replug(self) -> None:
+        """Plugs it in again: a new pty under the same path; the board is powered on
+        when a program opens it (pyserial's open empties the input, and opening an
+        Uno's port resets it: the banner comes after the open)."""
+        self._replug.set()
+
+    def _opened(self) -> bool:
+        """A program has opened the slave: it set the port's speed (see _plug)."""
+        return bool(termios.tcgetattr(self._slave)[4] != termios.B50)
+
+    def unread(self) -> int:
+        """Bytes sent that the program has not read yet."""
+        if self._slave < 0:
+            return 0
+        return struct.unpack("i", fcntl.ioctl(self._slave, termios.FIONREAD, b"\0\0\0\0"))[0]
 
     def start(self) -> None:
         """Powers the board on and starts pumping."""
@@ -131,9 +191,9 @@ class SimBridge:
         if self._thread is not None:
             self._thread.join(timeout=10.0)
         self.board.close()
-        for fd in (self._master, self._slave):
-            with contextlib.suppress(OSError):
-                os.close(fd)
+        self._pull()
+        with contextlib.suppress(OSError):
+            os.rmdir(self._folder)
 
     def __enter__(self) -> SimBridge:
         return self
@@ -144,6 +204,27 @@ class SimBridge:
     def _pump(self) -> None:
         try:
             while not self._stop.is_set():
+                if self._unplug.is_set():
+                    if self.unread() and not self._replug.is_set():
+                        time.sleep(0.005)  # the program reads what was sent first
+                        continue
+                    self._unplug.clear()
+                    self._pull()
+                    self.pulls += 1
+                    self.unplugged.set()
+                if self._master < 0:
+                    if not self._replug.wait(0.01):
+                        continue
+                    self._replug.clear()
+                    self._plug()
+                    self._waiting_open = True
+                if self._waiting_open:
+                    if not self._opened():
+                        time.sleep(0.01)
+                        continue
+                    self._waiting_open = False
+                    self.unplugged.clear()
+                    self.board.reset("power")
                 if self._reset.is_set():
                     self._reset.clear()
                     self.board.reset()

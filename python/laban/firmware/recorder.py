@@ -26,7 +26,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
@@ -34,13 +34,14 @@ import serial
 from numpy.typing import NDArray
 
 from ..logfile import ACCEL, EULER, FORMAT_VERSION, GYRO, MAG, MAGIC, TRUTH, UNITS
+from .connect import BANNER_TIMEOUT, Banner, BoardError, wait_banner
 from .protocol import Attitude, Line, ProtocolError, RawSample, SequenceCheck, command, parse_line
 from .record import Capability, raw_to_log
 
 __all__ = ["RecordError", "RecordSummary", "Recorder", "open_port", "record"]
 
-#: Seconds to wait for the banner after opening the port.
-BANNER_TIMEOUT = 5.0
+#: Wall seconds `record` waits for a port that went away (a cable pulled) to come back.
+RECONNECT_TIMEOUT = 30.0
 #: Raw mode at 115200 baud: a RAW line (about 75 characters) per sample at 50 Hz and ATT
 #: at 25 Hz, about 40 % of the port, lose nothing. At 100 Hz (65 % of the port) the
 #: simulated board skipped a RAW line every few seconds (STAT's `late`: a line starts
@@ -49,11 +50,14 @@ BANNER_TIMEOUT = 5.0
 DEFAULT_RATE = 50.0
 DEFAULT_OUT = 25.0
 
+if TYPE_CHECKING:
+    from ..twin.board import Simulation
+
 TruthSource = Callable[[list[RawSample]], NDArray[np.float64]]
 
 
-class RecordError(RuntimeError):
-    """A recording could not start or went wrong: one line naming the cause and the fix."""
+#: A recording could not start or went wrong: one line naming the cause and the fix.
+RecordError = BoardError
 
 
 @dataclass
@@ -70,13 +74,18 @@ class RecordSummary:
     wall_s: float = 0.0
     messages: list[str] = field(default_factory=list)  #: WARN and ERR lines
     error: str | None = None  #: why the recording ended early (the port went away)
+    reconnects: int = 0  #: times the port went away and came back
+    gaps: list[tuple[float, float]] = field(default_factory=list)  #: (t of the last row before, wall s without samples)
+    gap_s: float = 0.0  #: wall seconds without samples across all gaps
+    events: list[str] = field(default_factory=list)  #: what was told about lost ports and resets
 
     def report(self) -> str:
         rate = self.rows / self.seconds if self.seconds > 0 else 0.0
         return (
             f"wrote {self.path}: {self.rows} samples over {self.seconds:.2f} s ({rate:.1f} Hz); "
             f"corrupt lines {self.corrupt}, sequence gaps {self.lost} lines, samples skipped "
-            f"{self.skipped_samples}, board resets {self.resets}"
+            f"{self.skipped_samples}, board resets {self.resets}, reconnects {self.reconnects}"
+            + (f" ({len(self.gaps)} gaps, {self.gap_s:.2f} s without samples)" if self.gaps else "")
         )
 
 
@@ -92,11 +101,15 @@ def open_port(
     rate: float = DEFAULT_RATE,
     firmware: str | Path | None = None,
     mangle: Callable[[bytes], bytes] | None = None,
+    realtime: bool = False,
+    simulation: Simulation | None = None,
 ) -> Iterator[Port]:
     """The board's serial port, opened with pyserial. "sim": the real firmware in the
     simulated board (its twin doing `scenario` for `duration` s and a margin for the
-    boot, at `rate`, the fusion rate the recorder asks for: one burst per sample)
-    behind a pty; `mangle` is the bridge's test hook on each line it sends."""
+    boot, at `rate`, the fusion rate the recorder asks for: one burst per sample; or
+    the twin `simulation` given) behind a pty; `mangle` is the bridge's test hook on
+    each line it sends; `realtime` keeps the simulated board to the wall clock (a live
+    display) instead of running it as fast as the program reads."""
     bridge = None
     truth: TruthSource | None = None
     path = port
@@ -106,8 +119,11 @@ def open_port(
         from .sim import SimBoard
 
         elf = Path(firmware) if firmware is not None else find_firmware()
-        simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
-        board = SimBoard(elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_warned(elf))
+        if simulation is None:
+            simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
+        board = SimBoard(
+            elf, setup, simulation=simulation, at_end="hold", flash_size=flash_size_warned(elf), realtime=realtime
+        )
         bridge = SimBridge(board, mangle=mangle)
         truth = SimTruth(simulation)
         path = bridge.path
@@ -116,10 +132,10 @@ def open_port(
             handle = serial.Serial(path, baud, timeout=0.1, exclusive=True)
         except serial.SerialException as error:
             raise RecordError(_open_error(port, error)) from None
+        opened = Port(port, handle, truth, path=path)
         try:
             if bridge is not None:
                 bridge.start()  # the board powers on now, as opening an Uno's port resets it
-            opened = Port(port, handle, truth)
             opened.bridge = bridge
             if bridge is not None:
                 sim_bridge = bridge
@@ -129,7 +145,7 @@ def open_port(
                 )
             yield opened
         finally:
-            handle.close()
+            opened.close()
     finally:
         if bridge is not None:
             bridge.close()
@@ -150,13 +166,19 @@ def _open_error(port: str, error: serial.SerialException) -> str:
 class Port:
     """An open serial port and the lines that come from it, with the counts every reader keeps."""
 
-    def __init__(self, name: str, handle: serial.Serial, truth: TruthSource | None = None) -> None:
+    def __init__(
+        self, name: str, handle: serial.Serial, truth: TruthSource | None = None, *, path: str | None = None
+    ) -> None:
         self.name = name
         self.handle = handle
         self.truth = truth
+        #: The device to open again after it went away (a symlink for the simulated board).
+        self.path = path if path is not None else name
         self.sequence = SequenceCheck()
         self.corrupt = 0
         self.banners = 0
+        #: A banner has come since the port was (re)opened: from then on a bad line is corrupt.
+        self.synced = False
         self._buffer = bytearray()
         self._pushback: list[Line] = []
         #: The last read timed out with nothing at all.
@@ -169,6 +191,33 @@ class Port:
     def send(self, text: str) -> None:
         self.handle.write(text.encode() + b"\n")
         self.handle.flush()
+
+    def close(self) -> None:
+        with contextlib.suppress(serial.SerialException, OSError):
+            self.handle.close()
+
+    def reopen(self, timeout: float = RECONNECT_TIMEOUT, *, poll: float = 0.2) -> float:
+        """Closes the port and opens it again as soon as it is back (a USB cable pulled
+        and plugged in again: the device goes away and comes back, maybe after a while);
+        returns the wall seconds it took. The board resets on the open: wait_banner()
+        next. Raises RecordError when it is not back within `timeout` wall seconds."""
+        started = time.monotonic()
+        self.close()
+        self._buffer.clear()
+        self._pushback.clear()
+        self.synced = False
+        self.sequence.last = None  # what was lost while away is the gap, not sequence gaps
+        last_error = "it did not come back"
+        while True:
+            if os.path.exists(self.path):
+                try:
+                    self.handle = serial.Serial(self.path, self.handle.baudrate, timeout=0.1, exclusive=True)
+                    return time.monotonic() - started
+                except serial.SerialException as error:  # back but not ready yet (udev, permissions)
+                    last_error = _open_error(self.name, error)
+            if time.monotonic() - started > timeout:
+                raise RecordError(f"{self.name} did not come back within {timeout:g} s ({last_error})")
+            time.sleep(poll)
 
     def lines(self) -> list[Line]:
         """The complete lines that have arrived (waits up to the port's timeout for some)."""
@@ -192,24 +241,29 @@ class Port:
             start = text.rfind("$LBHELLO,")
             if start > 0:
                 text = text[start:]
-                if self.banners:
+                if self.synced:
                     self.corrupt += 1
             if not text:
                 continue
             try:
                 line = parse_line(text)
             except ProtocolError:
-                if self.banners:  # before the first banner: half lines from before the open
+                if self.synced:  # before the banner: half lines from before the open
                     self.corrupt += 1
                 continue
             if line.kind == "HELLO":
                 self.banners += 1
+                self.synced = True
             self.sequence.feed(line)
             got.append(line)
         if len(self._buffer) > 4096:  # no line end in 4 kB: not the Laban protocol
             self._buffer.clear()
-            self.corrupt += 1
+            self.corrupt += self.synced
         return got
+
+    def push_back(self, lines: list[Line]) -> None:
+        """Lines taken from lines() but not used: the next lines() gives them first."""
+        self._pushback = lines + self._pushback
 
     def wait(self, accept: Callable[[Line], bool], timeout: float, what: str) -> tuple[Line, list[Line]]:
         """The first line accepted within `timeout` wall seconds, and the lines before it."""
@@ -232,16 +286,13 @@ class _Setup:
     warnings: list[Line]
 
 
-def _start(port: Port, rate: float, out: float, banner_timeout: float) -> _Setup:
-    try:
-        hello, _ = port.wait(lambda line: line.kind == "HELLO", banner_timeout, "banner")
-    except RecordError:
-        raise RecordError(
-            f"no Laban banner on {port.name} within {banner_timeout:g} s: is the Laban firmware flashed? "
-            f"(avrdude -p atmega328p -c arduino -P {port.name} -b 115200 -U flash:w:LabanFirmware.ino.hex, "
-            "or laban flash)"
-        ) from None
-    _, boot = port.wait(lambda line: line.kind == "CAP", 10.0, "capability line (CAP) after the banner")
+def start_raw_mode(
+    port: Port, rate: float, out: float, banner_timeout: float = BANNER_TIMEOUT, *, banner: Line | None = None
+) -> _Setup:
+    """Waits for the board's banner (connect.wait_banner; `banner`: one already read),
+    reads its calibration ($LBCONF) and switches it to raw mode at `rate` Hz with ATT
+    lines at `out` Hz (recorder, monitor)."""
+    booted: Banner = wait_banner(port, banner_timeout, after=banner)
 
     def answer(name: str) -> Callable[[Line], bool]:
         return lambda line: line.kind in ("OK", "ERR") and bool(line.fields) and line.fields[0] == name
@@ -253,7 +304,7 @@ def _start(port: Port, rate: float, out: float, banner_timeout: float) -> _Setup
             raise RecordError(f"the board refused {text}: {','.join(got.fields)}")
         return got, before
 
-    seen = list(boot)
+    seen = list(booted.boot)
     _, before = ask(command("CONF"), "conf")
     seen += before
     calibration = next((line for line in reversed(before) if line.kind == "CAL"), None)
@@ -264,7 +315,7 @@ def _start(port: Port, rate: float, out: float, banner_timeout: float) -> _Setup
     seen += before
     capability = Capability.from_line(cap)
     warnings = {line.fields: line for line in seen if line.kind in ("WARN", "ERR")}  # once each
-    return _Setup(capability, hello, calibration, list(warnings.values()))
+    return _Setup(capability, booted.hello, calibration, list(warnings.values()))
 
 
 def _message(line: Line) -> str:
@@ -274,7 +325,11 @@ def _message(line: Line) -> str:
 
 
 class Recorder:
-    """Writes the log as rows come: the header first, then each sample's row, flushed."""
+    """Writes the log as rows come: the header first, then each batch of rows in one
+    write() (a kill never leaves half a row), flushed to the disk.
+
+    `t_offset` (s) is added to each row's t (sample index / rate): after a reconnect
+    the board's index starts again and t goes on from where it was."""
 
     def __init__(self, path: Path, setup: _Setup, with_truth: bool, meta: dict[str, object]) -> None:
         self.path = path
@@ -282,10 +337,16 @@ class Recorder:
         self.with_truth = with_truth
         self.columns = ["t", *ACCEL, *GYRO, *MAG, *(TRUTH if with_truth else ()), *EULER, "sample", "temp", "flags"]
         self.meta = meta
-        self._handle: IO[str] = path.open("w", encoding="utf-8", newline="\n")
+        self.t_offset = 0.0
+        self.last_t: float | None = None
+        self._fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o666)
         self._header_lines = self._header().count("\n")
-        self._handle.write(self._header())
-        self._handle.flush()
+        self._write(self._header().encode())
+
+    def _write(self, data: bytes) -> None:
+        view = memoryview(data)
+        while view:
+            view = view[os.write(self._fd, view) :]
 
     def _header(self) -> str:
         units = " ".join(f"{name}={UNITS[name]}" for name in self.columns if name in UNITS)
@@ -303,7 +364,8 @@ class Recorder:
             [(a.roll, a.pitch, np.nan if a.heading is None else a.heading) if a else (np.nan,) * 3 for a in attitude]
         )
         flags = np.array([np.nan if a is None else a.flags for a in attitude])
-        data: dict[str, Any] = {"t": log.t}
+        data: dict[str, Any] = {"t": log.t + self.t_offset}
+        self.last_t = float(log.t[-1] + self.t_offset)
         blocks: list[tuple[tuple[str, ...], NDArray[np.float64] | None]] = [
             (ACCEL, log.acc),
             (GYRO, log.gyr),
@@ -318,15 +380,15 @@ class Recorder:
         data["sample"] = np.asarray(log.extra["sample"], np.float64)
         data["temp"] = np.asarray(log.extra["temp"], np.float32)
         data["flags"] = flags.astype(np.float32)
-        pd.DataFrame(data, columns=self.columns).to_csv(
-            self._handle, index=False, header=False, na_rep="", lineterminator="\n"
+        text = pd.DataFrame(data, columns=self.columns).to_csv(
+            index=False, header=False, na_rep="", lineterminator="\n"
         )
-        self._handle.flush()
-        os.fsync(self._handle.fileno())
+        self._write(text.encode())
+        os.fsync(self._fd)
 
     def finish(self, final: dict[str, object]) -> None:
         """Closes the file and puts the final counts into its metadata (the rows stay)."""
-        self._handle.close()
+        os.close(self._fd)
         self.meta.update(final)
         body = self.path.read_bytes()
         rows = body.split(b"\n", self._header_lines)[-1]
@@ -344,11 +406,20 @@ def record(
     out: float = DEFAULT_OUT,
     banner_timeout: float = BANNER_TIMEOUT,
     progress: Callable[[RecordSummary], None] | None = None,
+    reconnect: float = RECONNECT_TIMEOUT,
+    say: Callable[[str], None] | None = None,
 ) -> RecordSummary:
     """Records `duration` seconds of samples (their own clock: sample index / rate) from
-    an open port into the log `output`; returns the counts. Rows are flushed as they come."""
+    an open port into the log `output`; returns the counts. Rows are flushed as they come.
+
+    When the port goes away (a cable pulled) the recorder waits up to `reconnect` wall
+    seconds for it to come back (0: it stops there), waits for the banner of the board
+    that reset, starts raw mode again and goes on appending to the same log; a board
+    that resets with the port open (its reset button) is taken up the same way. Each
+    gap is counted, told through `say` and kept in the log's metadata; no row is written
+    twice. t goes on across a gap by the wall-clock time it took."""
     started = time.monotonic()
-    setup = _start(port, rate, out, banner_timeout)
+    setup = start_raw_mode(port, rate, out, banner_timeout)
     capability = setup.capability
     keys = capability.keys
     meta: dict[str, object] = {
@@ -381,14 +452,71 @@ def record(
     base = (port.corrupt, port.sequence.lost, port.banners)
     pending: RawSample | None = None
     pending_att: Attitude | None = None
-    first: int | None = None
+    first: int | None = None  # the sample index of this segment's first sample
     last_index: int | None = None
+    before = 0.0  # seconds of samples in the segments before this one
+    last_sample_wall = time.monotonic()
+    gap_wall: float | None = None  # the wall clock when the samples stopped, until they start again
     wall_limit = started + duration * 3.0 + 30.0
+
+    def tell(text: str) -> None:
+        summary.events.append(text)
+        if say is not None:
+            say(text)
 
     def flush(batch: list[RawSample], atts: list[Attitude | None]) -> None:
         truth = port.truth(batch) if port.truth is not None and batch else None
         writer.write(batch, atts, truth)
         summary.rows += len(batch)
+
+    def resume(why: str, banner: Line | None) -> None:
+        """Takes the board up again after it went away (banner None) or reset."""
+        nonlocal setup, first, last_index, before, gap_wall, wall_limit
+        lost_at = time.monotonic()
+        at = f"{writer.last_t:.2f} s" if writer.last_t is not None else "the start"
+        if banner is None:
+            if reconnect <= 0:
+                raise RecordError(f"{why}: the rows received so far are in {output}")
+            tell(f"{why} at t={at}: waiting up to {reconnect:g} s for it to come back")
+            deadline = lost_at + reconnect
+            gone = f"{port.name} did not come back within {reconnect:g} s: the rows received so far are in {output}"
+            while True:
+                try:
+                    port.reopen(max(deadline - time.monotonic(), 0.0))
+                except RecordError:
+                    raise RecordError(gone) from None
+                try:
+                    setup = start_raw_mode(port, rate, out, banner_timeout)
+                    break
+                except (serial.SerialException, OSError):  # gone again while starting
+                    if time.monotonic() > deadline:
+                        raise RecordError(gone) from None
+            summary.reconnects += 1
+        else:
+            tell(f"{why} at t={at}: starting raw mode again")
+            setup = start_raw_mode(port, rate, out, banner_timeout, banner=banner)
+        old, new = capability, setup.capability
+        if (old.rate_hz, old.accel_range_g, old.gyro_range_dps, old.magnetometer) != (
+            new.rate_hz,
+            new.accel_range_g,
+            new.gyro_range_dps,
+            new.magnetometer,
+        ):
+            raise RecordError(
+                f"the board came back with other settings ({new.keys}) than at the start ({old.keys}): stopped, "
+                f"the rows so far are in {output}"
+            )
+        if first is not None and last_index is not None:
+            before += (last_index - first + 1) / capability.rate_hz
+        first = last_index = None
+        gap_wall = last_sample_wall
+        wall_limit += time.monotonic() - lost_at
+        if hasattr(port.truth, "restart"):
+            port.truth.restart()  # type: ignore[union-attr]
+        tell(
+            f"{port.name}: the board is back after {time.monotonic() - lost_at:.1f} s (reset: "
+            f"{_reset_cause(setup.hello)}); recording goes on in {output}"
+        )
 
     try:
         done = False
@@ -399,14 +527,21 @@ def record(
             try:
                 lines = port.lines()
             except (serial.SerialException, OSError) as error:
-                summary.error = f"lost {port.name} ({error}): the rows received so far are in {output}"
-                break
+                if pending is not None:
+                    flush([pending], [pending_att])
+                    pending = None
+                try:
+                    resume(f"lost {port.name} ({error})", None)
+                except RecordError as stop:
+                    summary.error = str(stop)
+                    break
+                continue
             if port.idle and (failure := port.failure()):
                 summary.error = f"{failure}: the rows received so far are in {output}"
                 break
             batch: list[RawSample] = []
             atts: list[Attitude | None] = []
-            for line in lines:
+            for position, line in enumerate(lines):
                 if line.kind == "RAW":
                     try:
                         sample = RawSample.from_line(line)
@@ -420,9 +555,17 @@ def record(
                     if last_index is not None and sample.sample != last_index + 1:
                         summary.skipped_samples += (sample.sample - last_index - 1) % 2**32
                     last_index = sample.sample
+                    last_sample_wall = time.monotonic()
                     if first is None:
                         first = sample.sample
-                    if (sample.sample - first) / capability.rate_hz >= duration:
+                        if gap_wall is not None and writer.last_t is not None:
+                            gap = last_sample_wall - gap_wall
+                            summary.gaps.append((writer.last_t, gap))
+                            summary.gap_s += gap
+                            start_t = writer.last_t + max(gap, 1.0 / capability.rate_hz)
+                            writer.t_offset = start_t - sample.sample / capability.rate_hz
+                            gap_wall = None
+                    if before + (sample.sample - first) / capability.rate_hz >= duration:
                         done = True
                         break
                 elif line.kind == "ATT":
@@ -438,12 +581,19 @@ def record(
                         pending = None
                 elif line.kind in ("WARN", "ERR"):
                     summary.messages.append(_message(line))
-                elif line.kind == "HELLO":  # its sample index starts again: the log ends here
-                    summary.error = (
-                        f"the board reset ({line.fields[2] if len(line.fields) > 2 else 'unknown'}) during the "
-                        f"recording: stopped, the rows received so far are in {output}"
-                    )
-                    done = True
+                elif line.kind == "HELLO":  # the board reset: its sample index starts again
+                    if pending is not None:
+                        batch.append(pending)
+                        atts.append(pending_att)
+                        pending = None
+                    flush(batch, atts)
+                    batch, atts = [], []
+                    port.push_back(lines[position + 1 :])
+                    try:
+                        resume(f"the board reset ({_reset_cause(line)})", line)
+                    except RecordError as stop:
+                        summary.error = str(stop)
+                        done = True
                     break
             if port.idle and pending is not None:  # the port is quiet: no ATT is coming for it
                 batch.append(pending)
@@ -454,7 +604,7 @@ def record(
             summary.lost = port.sequence.lost - base[1]
             summary.resets = port.banners - base[2]
             if first is not None and last_index is not None:
-                summary.seconds = (last_index - first + 1) / capability.rate_hz
+                summary.seconds = before + (last_index - first + 1) / capability.rate_hz
             summary.wall_s = time.monotonic() - started
             if progress is not None:
                 progress(summary)
@@ -464,13 +614,19 @@ def record(
         with contextlib.suppress(serial.SerialException, OSError):
             port.send(command("MODE", "att"))
         summary.wall_s = time.monotonic() - started
-        writer.finish(
-            {
-                "samples": summary.rows,
-                "corrupt_lines": summary.corrupt,
-                "sequence_gaps": summary.lost,
-                "samples_skipped": summary.skipped_samples,
-                "board_resets": summary.resets,
-            }
-        )
+        final: dict[str, object] = {
+            "samples": summary.rows,
+            "corrupt_lines": summary.corrupt,
+            "sequence_gaps": summary.lost,
+            "samples_skipped": summary.skipped_samples,
+            "board_resets": summary.resets,
+            "reconnects": summary.reconnects,
+        }
+        if summary.gaps:
+            final["gaps"] = "; ".join(f"after t={t:.3f} s for {gap:.3f} s" for t, gap in summary.gaps)
+        writer.finish(final)
     return summary
+
+
+def _reset_cause(hello: Line) -> str:
+    return hello.fields[2] if len(hello.fields) > 2 else "unknown"
