@@ -3,7 +3,7 @@
 One module per family of commands; importing them registers them on ``main``.
 """
 
-from . import board, calibration, estimation, files, simulation
+from . import board, calibration, estimation, files, live, simulation
 from .common import main
 
-__all__ = ["board", "calibration", "estimation", "files", "main", "simulation"]
+__all__ = ["board", "calibration", "estimation", "files", "live", "main", "simulation"]

@@ -111,12 +111,25 @@ class SimBridge:
         board: the SimBoard (not started: start() starts it).
         step: simulated seconds run between looks at the program's input.
         mangle: a test hook: each line (with its "\\r\\n") goes through it on its way out.
+        reset_on_open: reset the board each time a program opens the port, as DTR
+            resets an Uno (the bridge sees the program set the port's speed); else the
+            board runs from start() on.
     """
 
-    def __init__(self, board: SimBoard, *, step: float = 0.02, mangle: Callable[[bytes], bytes] | None = None) -> None:
+    def __init__(
+        self,
+        board: SimBoard,
+        *,
+        step: float = 0.02,
+        mangle: Callable[[bytes], bytes] | None = None,
+        reset_on_open: bool = False,
+    ) -> None:
         self.board = board
         self.step = step
         self.mangle = mangle
+        self.reset_on_open = reset_on_open
+        #: Resets made because a program opened the port.
+        self.opens = 0
         self._folder = tempfile.mkdtemp(prefix="laban-sim-")
         self.path = os.path.join(self._folder, "port")
         self._master, self._slave = -1, -1
@@ -167,8 +180,14 @@ class SimBridge:
         self._replug.set()
 
     def _opened(self) -> bool:
-        """A program has opened the slave: it set the port's speed (see _plug)."""
-        return bool(termios.tcgetattr(self._slave)[4] != termios.B50)
+        """A program has opened the slave since the last look: it set the port's speed
+        (see _plug; the speed is set back, a pty has no baud rate of its own)."""
+        attributes = termios.tcgetattr(self._slave)
+        if attributes[4] == termios.B50:
+            return False
+        attributes[4] = attributes[5] = termios.B50
+        termios.tcsetattr(self._slave, termios.TCSANOW, attributes)
+        return True
 
     def unread(self) -> int:
         """Bytes sent that the program has not read yet."""
@@ -227,6 +246,9 @@ class SimBridge:
                     self.board.reset("power")
                 if self._reset.is_set():
                     self._reset.clear()
+                    self.board.reset()
+                if self.reset_on_open and self._opened():
+                    self.opens += 1
                     self.board.reset()
                 readable, _, _ = select.select([self._master], [], [], 0)
                 if readable:
