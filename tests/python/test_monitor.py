@@ -35,7 +35,12 @@ def _port(mangle: Callable[[bytes], bytes] | None = None, **options: object) -> 
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*over the Uno's.*")
         with open_port(
-            "sim", duration=SECONDS + 2.0, seed=4, firmware=FIRMWARE, mangle=mangle, **options  # type: ignore[arg-type]
+            "sim",
+            duration=SECONDS + 2.0,
+            seed=4,
+            firmware=FIRMWARE,
+            mangle=mangle,
+            **options,  # type: ignore[arg-type]
         ) as port:
             yield port
 
@@ -50,7 +55,11 @@ def _sent(into: list[str]) -> Callable[[bytes], bytes]:
 
 def test_the_shown_figures_are_the_boards_and_follow_the_truth() -> None:
     sim = twin.simulate(
-        "tour", SECONDS + 8.0, DEFAULT_RATE, 2, imu_errors=twin.ImuErrors.ideal(),
+        "tour",
+        SECONDS + 8.0,
+        DEFAULT_RATE,
+        2,
+        imu_errors=twin.ImuErrors.ideal(),
         magnetometer_errors=twin.MagnetometerErrors.ideal(),
     )
     declination = float(str(sim.log.meta["declination_deg"]))  # the twin's truth is true north, the board's magnetic

@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import contextlib
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 
 from ..firmware.sim import SETUPS
 from ..twin.scenarios import SCENARIOS
 from .common import friendly_errors, main
+
+if TYPE_CHECKING:
+    from ..firmware.monitor import Monitor, MonitorState
 
 #: sim: the twin's motion when monitor runs without --duration (then it holds still).
 SIM_SECONDS = 60.0
@@ -26,7 +31,9 @@ SIM_SECONDS = 60.0
 @click.option(
     "--duration", type=click.FloatRange(min=0.1), help="Stop after this many seconds of samples and print the figures."
 )
-@click.option("--once", is_flag=True, help="Print the figures once the sample rate is known (two STAT lines), then stop.")
+@click.option(
+    "--once", is_flag=True, help="Print the figures once the sample rate is known (two STAT lines), then stop."
+)
 @click.option("--setup", default="gy521+gy271", show_default=True, type=click.Choice(SETUPS), help="sim: the sensors.")
 @click.option(
     "--scenario", default="tour", show_default=True, type=click.Choice(list(SCENARIOS)), help="sim: the motion."
@@ -58,7 +65,7 @@ def monitor(
     --duration, it prints the figures as text. --port sim runs the real firmware in
     the simulated board (in real time on a terminal) and shows the twin's truth too.
     """
-    from ..firmware.monitor import Monitor, MonitorState
+    from ..firmware.monitor import Monitor
     from ..firmware.protocol import command
     from ..firmware.recorder import RecordError, open_port
 
@@ -69,7 +76,7 @@ def monitor(
         with open_port(port, baud, firmware=firmware, realtime=live_display, **options) as p:  # type: ignore[arg-type]
             watcher = Monitor(p, rate=rate, out=out_rate)
             watcher.start()
-            stop = (lambda s: s.stats >= 2 and s.attitudes > 0) if once else None
+            stop: Callable[[MonitorState], bool] | None = (lambda s: s.stats >= 2 and s.attitudes > 0) if once else None
             try:
                 if live_display:
                     state = _live(watcher, duration, stop)
@@ -92,15 +99,11 @@ def monitor(
     click.echo("\n".join(state.summary()))
 
 
-def _live(watcher: object, duration: float | None, stop: object) -> object:
+def _live(watcher: Monitor, duration: float | None, stop: Callable[[MonitorState], bool] | None) -> MonitorState:
     """The display: a rich table of the state's lines, redrawn in place."""
     from rich.console import Console
     from rich.live import Live
     from rich.table import Table
-
-    from ..firmware.monitor import Monitor, MonitorState
-
-    assert isinstance(watcher, Monitor)
 
     def table(state: MonitorState) -> Table:
         view = Table(title=f"laban monitor {state.port}", show_header=False, expand=False)
@@ -111,7 +114,7 @@ def _live(watcher: object, duration: float | None, stop: object) -> object:
         return view
 
     with Live(table(watcher.state), console=Console(), refresh_per_second=8, transient=True) as live:
-        return watcher.run(duration, lambda state: live.update(table(state)), stop=stop)  # type: ignore[arg-type]
+        return watcher.run(duration, lambda state: live.update(table(state)), stop=stop)
 
 
 @main.command()
@@ -139,13 +142,14 @@ def flash(port: str, baud: int | None, dry_run: bool, firmware: Path | None) -> 
     -P PORT -b BAUD -U flash:w:HEX:i) and flashes nothing.
     """
     from ..firmware import flash as flashing
+    from ..firmware.sim import UNO_FLASH
 
     try:
         image = firmware if firmware is not None else flashing.build_firmware()
         plan = flashing.plan_flash(port, image, baud=baud, check_size=not dry_run)
         if dry_run:
-            if plan.size is not None and plan.size > flashing.UNO_FLASH:
-                click.echo(f"warning: {image.name} is {plan.size} B, over the Uno's {flashing.UNO_FLASH} B", err=True)
+            if plan.size is not None and plan.size > UNO_FLASH:
+                click.echo(f"warning: {image.name} is {plan.size} B, over the Uno's {UNO_FLASH} B", err=True)
             click.echo("\n".join(plan.commands()))
             return
         result = flashing.flash(plan)

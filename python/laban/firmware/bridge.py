@@ -13,8 +13,8 @@ banner comes after the open as it does on the hardware.
 from __future__ import annotations
 
 import contextlib
-import os
 import fcntl
+import os
 import select
 import struct
 import subprocess
@@ -193,7 +193,7 @@ class SimBridge:
         """Bytes sent that the program has not read yet."""
         if self._slave < 0:
             return 0
-        return struct.unpack("i", fcntl.ioctl(self._slave, termios.FIONREAD, b"\0\0\0\0"))[0]
+        return int(struct.unpack("i", fcntl.ioctl(self._slave, termios.FIONREAD, b"\0\0\0\0"))[0])
 
     def start(self) -> None:
         """Powers the board on and starts pumping."""

@@ -83,7 +83,9 @@ def wait_banner(port: Port, timeout: float = BANNER_TIMEOUT, *, after: Line | No
                 hello, _ = port.wait(lambda line: line.kind == "HELLO", timeout, "banner")
             except BoardError:
                 raise BoardError(no_banner_message(port.name, timeout)) from None
-        got, boot = port.wait(lambda line: line.kind in ("CAP", "HELLO"), CAP_TIMEOUT, "capability line after the banner")
+        got, boot = port.wait(
+            lambda line: line.kind in ("CAP", "HELLO"), CAP_TIMEOUT, "capability line after the banner"
+        )
         if got.kind == "HELLO":  # reset again before it finished booting: start from this one
             hello = got
             continue
@@ -95,7 +97,9 @@ def wait_banner(port: Port, timeout: float = BANNER_TIMEOUT, *, after: Line | No
 
 
 @contextmanager
-def connect(name: str, baud: int = 115200, *, timeout: float = BANNER_TIMEOUT, **sim: Any) -> Iterator[tuple[Port, Banner]]:
+def connect(
+    name: str, baud: int = 115200, *, timeout: float = BANNER_TIMEOUT, **sim: Any
+) -> Iterator[tuple[Port, Banner]]:
     """Opens the port (recorder.open_port: "sim" for the simulated board, with its
     options) and waits for the banner; yields the port and what the board said."""
     from .recorder import open_port

@@ -109,7 +109,12 @@ def plan_flash(
     firmware = Path(firmware)
     size = None
     if firmware.suffix == ".elf":
-        size = program_size(firmware)[0]
+        try:
+            size = program_size(firmware)[0]
+        except FileNotFoundError:
+            raise FlashError(
+                "avr-size is not installed: apt-get install binutils-avr (make setup installs it)"
+            ) from None
         image = firmware.with_suffix(".hex")
         if check_size and size > UNO_FLASH:
             raise FlashError(
@@ -120,10 +125,30 @@ def plan_flash(
             raise FlashError(f"no {image.name} beside {firmware}: build it with make firmware")
     elif firmware.suffix == ".hex":
         image = firmware
+        size = hex_size(image)
+        if check_size and size > UNO_FLASH:
+            raise FlashError(
+                f"{firmware.name} holds {size} B, over the Uno's {UNO_FLASH} B of flash (32 KB less the bootloader): "
+                "it cannot be flashed"
+            )
     else:
         raise FlashError(f"{firmware}: give the firmware as an .elf (with its .hex beside it) or an Intel .hex file")
     bauds = (baud,) if baud is not None else tuple(BOOTLOADER_BAUDS)
     return FlashPlan(port, image, bauds, size, attempts)
+
+
+def hex_size(path: Path) -> int:
+    """The bytes an Intel HEX file writes (its data records); FlashError when it is not one."""
+    total = 0
+    for number, line in enumerate(path.read_text(encoding="latin-1").splitlines(), 1):
+        line = line.strip()
+        if not line:
+            continue
+        if not line.startswith(":") or len(line) < 11:
+            raise FlashError(f"{path}:{number}: not an Intel HEX record: is {path.name} the .hex of a build?")
+        if line[7:9] == "00":
+            total += int(line[1:3], 16)
+    return total
 
 
 def _responses(output: str) -> bytes:
@@ -133,8 +158,9 @@ def _responses(output: str) -> bytes:
 
 def _last_line(output: str) -> str:
     lines = [line.strip() for line in output.splitlines() if line.strip() and "TIOCM" not in line]
-    failures = [line for line in lines if "not in sync" in line or "not responding" in line or "error" in line]
-    return (failures or lines or ["(no output)"])[-1]
+    sync = [line for line in lines if "not in sync" in line or "not responding" in line]
+    errors = [line for line in lines if "error" in line]
+    return (sync or errors or lines or ["(no output)"])[-1]
 
 
 def flash(plan: FlashPlan, *, banner_timeout: float = BANNER_TIMEOUT) -> FlashResult:
@@ -154,17 +180,20 @@ def flash(plan: FlashPlan, *, banner_timeout: float = BANNER_TIMEOUT) -> FlashRe
             banner = read_back(plan.port, banner_timeout)
             return FlashResult(baud, banner, output, tried)
         if "can't open device" in output or "No such file" in output:
-            raise FlashError(f"no serial port {plan.port}: is the board plugged in? (Linux: ls /dev/ttyUSB* /dev/ttyACM*)")
+            raise FlashError(
+                f"no serial port {plan.port}: is the board plugged in? (Linux: ls /dev/ttyUSB* /dev/ttyACM*)"
+            )
     last = _last_line(outputs[-1])
     bauds = " and ".join(str(b) for b in tried)
     seen = _responses("".join(outputs))
+    answered: Banner | None
     try:
-        banner = read_back(plan.port, banner_timeout)
+        answered = read_back(plan.port, banner_timeout)
     except BoardError:
-        banner = None
-    if banner is not None:
+        answered = None
+    if answered is not None:
         raise FlashError(
-            f"the board on {plan.port} answers as {banner.describe()}; its bootloader did not (at {bauds} baud, "
+            f"the board on {plan.port} answers as {answered.describe()}; its bootloader did not (at {bauds} baud, "
             f"avrdude read the sketch's own output{_shown(seen)}: {last}): press the board's reset button just as "
             "avrdude starts, check the board (Uno, or Nano with the old bootloader: --baud 57600), or a cable "
             "without DTR"

@@ -25,9 +25,10 @@ import numpy as np
 import serial
 
 from ..geometry import euler_from_quaternion
+from .connect import BoardError
 from .protocol import Attitude, Line, ProtocolError, RawSample
 from .record import Capability, raw_to_log
-from .recorder import DEFAULT_OUT, DEFAULT_RATE, BoardError, Port, start_raw_mode
+from .recorder import DEFAULT_OUT, DEFAULT_RATE, Port, start_raw_mode
 
 __all__ = ["Monitor", "MonitorState"]
 
