@@ -36,6 +36,10 @@ from .sim import LARGE_FLASH, UNO_FLASH, SimBoard, SimBoardEndedError, flash_siz
 
 __all__ = ["SimBridge", "SimTruth", "find_firmware", "flash_size_warned"]
 
+#: Wall seconds after the last write before an unplug: a pty hands the bytes written to
+#: its master to the slave a moment later.
+UNPLUG_SETTLE_S = 0.05
+
 
 def find_firmware() -> Path:
     """The main sketch's ELF: $LABAN_FIRMWARE, else make firmware's under the working directory."""
@@ -143,6 +147,7 @@ class SimBridge:
         #: How many times the cable was pulled.
         self.pulls = 0
         self._waiting_open = False
+        self._last_write = 0.0
         self._thread: threading.Thread | None = None
         #: Why the pump ended (an exception's text), or None.
         self.error: str | None = None
@@ -224,8 +229,11 @@ class SimBridge:
         try:
             while not self._stop.is_set():
                 if self._unplug.is_set():
-                    if self.unread() and not self._replug.is_set():
-                        time.sleep(0.005)  # the program reads what was sent first
+                    # The program reads what was sent first (the pty hands written bytes
+                    # to the slave a moment later: they must have landed and been read).
+                    settled = time.monotonic() - self._last_write > UNPLUG_SETTLE_S
+                    if (self.unread() or not settled) and not self._replug.is_set():
+                        time.sleep(0.005)
                         continue
                     self._unplug.clear()
                     self._pull()
@@ -269,6 +277,7 @@ class SimBridge:
             self.error = f"{type(error).__name__}: {error}"
 
     def _write(self, data: bytes) -> None:
+        self._last_write = time.monotonic()
         view = memoryview(data)
         while view and not self._stop.is_set():
             _, writable, _ = select.select([], [self._master], [], 0.1)
