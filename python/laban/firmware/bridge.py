@@ -141,6 +141,7 @@ class SimBridge:
         self._stop = threading.Event()
         self._reset = threading.Event()
         self._unplug = threading.Event()
+        self._hold = threading.Event()
         self._replug = threading.Event()
         #: Set by the pump once the cable is out (the pty closed and gone).
         self.unplugged = threading.Event()
@@ -193,6 +194,14 @@ class SimBridge:
         attributes[4] = attributes[5] = termios.B50
         termios.tcsetattr(self._slave, termios.TCSANOW, attributes)
         return True
+
+    def hold(self, on: bool = True) -> None:
+        """Stops the board's clock (no more lines; the program's input still goes in), or
+        lets it run again."""
+        if on:
+            self._hold.set()
+        else:
+            self._hold.clear()
 
     def unread(self) -> int:
         """Bytes sent that the program has not read yet."""
@@ -266,6 +275,9 @@ class SimBridge:
                         data = b""
                     if data:
                         self.board.send(data)
+                if self._hold.is_set():
+                    time.sleep(0.005)
+                    continue
                 for line in self.board.run(self.step):
                     out = line.text + b"\r\n"
                     self._write(self.mangle(out) if self.mangle is not None else out)
