@@ -39,7 +39,7 @@ def _rows(path: Path) -> list[int]:
         return []
     body = path.read_bytes()
     body = body[: body.rfind(b"\n") + 1]
-    header, _, rows = body.partition(b"\nt,")
+    _, _, rows = body.partition(b"\nt,")
     if not rows:
         return []
     names = (b"t," + rows.split(b"\n", 1)[0]).split(b",")
