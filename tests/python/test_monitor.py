@@ -95,6 +95,7 @@ def test_the_shown_figures_are_the_boards_and_follow_the_truth() -> None:
     assert len(settled) > 0.8 * (SECONDS - 2) * 25 / 4  # the display's updates: a few ATT lines each
     board = np.array([row[1:4] for row in settled])
     truth = np.array([row[4] for row in settled])
+    assert state.truth_declination_deg == declination
     truth[:, 2] -= declination
     error = board - truth
     error[:, 2] = (error[:, 2] + 180.0) % 360.0 - 180.0

@@ -85,6 +85,8 @@ class SimTruth:
         if truth is None:
             raise ValueError("the simulation has no truth")
         self.truth = truth
+        #: The declination at the twin's place and date, degrees east (its truth is true north).
+        self.declination_deg = float(str(simulation.log.meta.get("declination_deg", 0.0)))
         self.offset: int | None = None
 
     def restart(self) -> None:

@@ -56,6 +56,7 @@ class MonitorState:
     rates_dps: tuple[float, float, float] | None = None
     field_ut: tuple[float, float, float] | None = None  #: the last magnetometer reading, µT, body frame
     truth: tuple[float, float, float] | None = None  #: sim: the twin's roll, pitch, heading at attitude_sample
+    truth_declination_deg: float = 0.0  #: sim: the declination at the twin's place (its heading is true north)
     samples: int = 0  #: RAW lines taken
     attitudes: int = 0  #: ATT lines taken
     sample_rate_hz: float | None = None  #: RAW samples between the last two STAT lines (the board's second)
@@ -108,7 +109,10 @@ class MonitorState:
         )
         if self.truth is not None:
             roll, pitch, heading = self.truth
-            lines.append(f"truth     roll {roll:7.2f}  pitch {pitch:7.2f}  heading {heading:7.2f}  (the twin)")
+            lines.append(
+                f"truth     roll {roll:7.2f}  pitch {pitch:7.2f}  heading {heading:7.2f}  (the twin; true north, "
+                f"declination {self.truth_declination_deg:.2f}°)"
+            )
         if self.rates_dps is not None:
             gx, gy, gz = self.rates_dps
             lines.append(f"gyro      {gx:8.2f} {gy:8.2f} {gz:8.2f} °/s")
@@ -236,6 +240,7 @@ class Monitor:
             if not np.isnan(q).any():
                 roll, pitch, heading = euler_from_quaternion(q)
                 state.truth = (float(roll), float(pitch), float(heading))
+                state.truth_declination_deg = float(getattr(self.port.truth, "declination_deg", 0.0))
 
     def _take_stat(self, line: Line) -> None:
         state = self.state
