@@ -23,7 +23,7 @@ from firmware_sim import FIRMWARE, ROOT, require_built
 from laban import mpu6050, twin
 from laban.cli import main
 from laban.firmware.recorder import DEFAULT_RATE, Port, RecordError, RecordSummary, open_port, record
-from laban.logfile import LogWarning, read_log
+from laban.logfile import read_log
 
 SECONDS = 3.0
 
@@ -129,9 +129,7 @@ def test_a_killed_recording_keeps_every_row_so_far(tmp_path: Path) -> None:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
         errors.close()
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", LogWarning)  # a row cut by the kill is dropped
-        log = read_log(path)
+    log = read_log(path)  # no LogWarning (an error here): each batch of rows is one write(), never cut
     assert path.read_bytes().count(b"\n") >= seen
     header = path.read_bytes().split(b"\nt,", 1)[0].count(b"\n") + 1
     assert len(log) >= seen - header - 1

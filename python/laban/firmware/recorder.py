@@ -85,7 +85,11 @@ class RecordSummary:
             f"wrote {self.path}: {self.rows} samples over {self.seconds:.2f} s ({rate:.1f} Hz); "
             f"corrupt lines {self.corrupt}, sequence gaps {self.lost} lines, samples skipped "
             f"{self.skipped_samples}, board resets {self.resets}, reconnects {self.reconnects}"
-            + (f" ({len(self.gaps)} gap{'s' * (len(self.gaps) > 1)}, {self.gap_s:.2f} s without samples)" if self.gaps else "")
+            + (
+                f" ({len(self.gaps)} gap{'s' * (len(self.gaps) > 1)}, {self.gap_s:.2f} s without samples)"
+                if self.gaps
+                else ""
+            )
         )
 
 
