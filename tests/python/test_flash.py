@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from firmware_sim import FIRMWARE, require_built
+from firmware_sim import FIRMWARE, ROOT, require_built
 from laban import twin
 from laban.cli import main
 from laban.firmware.bridge import SimBridge, flash_size_warned
@@ -141,3 +141,29 @@ def test_avrdude_missing_is_one_clear_line(small: Path, monkeypatch: pytest.Monk
         flash(plan)
     with pytest.raises(FlashError, match="avr-size is not installed"):
         plan_flash("/dev/ttyACM0", small)
+
+
+def test_flash_builds_the_main_sketch(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without --firmware it builds LabanFirmware (tools/firmware.sh, as make firmware)
+    at the repository's root; over the Uno's flash it refuses, and --dry-run warns."""
+    require_built()
+    monkeypatch.chdir(ROOT)
+    hex_file = ROOT / "build" / "firmware" / "LabanFirmware" / "LabanFirmware.ino.hex"
+    result = CliRunner().invoke(main, ["flash", "--port", "/dev/ttyACM0", "--dry-run"])
+    assert result.exit_code == 0, result.output
+    assert result.stdout.splitlines() == [
+        f"avrdude -c arduino -p atmega328p -P /dev/ttyACM0 -b {baud} -U flash:w:{hex_file}:i"
+        for baud in (115200, 57600)
+    ]
+    size = program_size(FIRMWARE)[0]
+    result = CliRunner().invoke(main, ["flash", "--port", "/dev/laban-no-such-port"])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    if size > UNO_FLASH:
+        assert f"LabanFirmware.ino.elf is {size} B, over the Uno's {UNO_FLASH} B of flash" in result.output
+    else:
+        assert "no serial port /dev/laban-no-such-port: is the board plugged in?" in result.output
+    monkeypatch.chdir(ROOT / "docs")
+    result = CliRunner().invoke(main, ["flash", "--port", "/dev/ttyACM0", "--dry-run"])
+    assert (
+        result.exit_code == 1 and "run it at the repository's root, or give the image with --firmware" in result.output
+    )
