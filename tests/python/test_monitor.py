@@ -170,3 +170,23 @@ def test_a_missing_port_is_one_clear_line() -> None:
     result = CliRunner().invoke(main, ["monitor", "--port", "/dev/laban-no-such-port", "--once"])
     assert result.exit_code == 1 and "Traceback" not in result.output
     assert "no serial port /dev/laban-no-such-port: is the board plugged in?" in result.output
+
+
+def test_a_pulled_cable_is_waited_for_and_the_board_taken_up_again() -> None:
+    import threading
+
+    with _port() as port:
+        monitor = Monitor(port)
+        monitor.start()
+        pulled = []
+
+        def pull(state: MonitorState) -> None:
+            if state.samples >= 60 and not pulled:
+                pulled.append(state.samples)
+                port.bridge.unplug()
+                threading.Timer(0.3, port.bridge.replug).start()
+
+        state = monitor.run(None, pull, stop=lambda s: s.reconnects == 1 and s.seconds >= 1.0, reconnect=10.0)
+    assert state.reconnects == 1 and state.reset_cause == "power" and state.resets == 1
+    assert any(message.startswith("lost sim") for message in state.messages)
+    assert state.samples > pulled[0] + DEFAULT_RATE and state.corrupt == 0 and state.dropped == 0

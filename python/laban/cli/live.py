@@ -34,6 +34,13 @@ SIM_SECONDS = 60.0
 @click.option(
     "--once", is_flag=True, help="Print the figures once the sample rate is known (two STAT lines), then stop."
 )
+@click.option(
+    "--reconnect",
+    default=30.0,
+    show_default=True,
+    type=click.FloatRange(min=0),
+    help="Seconds to wait for a port that went away (a cable pulled) to come back; 0: stop there.",
+)
 @click.option("--setup", default="gy521+gy271", show_default=True, type=click.Choice(SETUPS), help="sim: the sensors.")
 @click.option(
     "--scenario", default="tour", show_default=True, type=click.Choice(list(SCENARIOS)), help="sim: the motion."
@@ -48,6 +55,7 @@ def monitor(
     out_rate: float,
     duration: float | None,
     once: bool,
+    reconnect: float,
     setup: str,
     scenario: str,
     seed: int,
@@ -60,7 +68,8 @@ def monitor(
     (degrees), the gyroscope (°/s) and magnetometer (µT) as decoded by the C core,
     the sample rate on the board's clock, dropped lines (sequence gaps), corrupt
     lines (bad checksums, cut lines), the STAT counters, the calibration in use and
-    the chips, ranges and rates of its CAP line. Ctrl-C stops it and puts the board
+    the chips, ranges and rates of its CAP line. A port that goes away is waited for
+    (--reconnect) and the board taken up again. Ctrl-C stops it and puts the board
     back in attitude mode. Without a terminal (a pipe), or with --once or
     --duration, it prints the figures as text. --port sim runs the real firmware in
     the simulated board (in real time on a terminal) and shows the twin's truth too.
@@ -79,7 +88,7 @@ def monitor(
             stop: Callable[[MonitorState], bool] | None = (lambda s: s.stats >= 2 and s.attitudes > 0) if once else None
             try:
                 if live_display:
-                    state = _live(watcher, duration, stop)
+                    state = _live(watcher, duration, stop, reconnect)
                 else:
                     printed = [0]
 
@@ -88,7 +97,7 @@ def monitor(
                             printed[0] = s.stats
                             click.echo("\n".join(s.summary()) + "\n")
 
-                    state = watcher.run(duration, each_second, stop=stop)
+                    state = watcher.run(duration, each_second, stop=stop, reconnect=reconnect)
             except KeyboardInterrupt:
                 state = watcher.state
             finally:
@@ -99,7 +108,9 @@ def monitor(
     click.echo("\n".join(state.summary()))
 
 
-def _live(watcher: Monitor, duration: float | None, stop: Callable[[MonitorState], bool] | None) -> MonitorState:
+def _live(
+    watcher: Monitor, duration: float | None, stop: Callable[[MonitorState], bool] | None, reconnect: float
+) -> MonitorState:
     """The display: a rich table of the state's lines, redrawn in place."""
     from rich.console import Console
     from rich.live import Live
@@ -114,7 +125,7 @@ def _live(watcher: Monitor, duration: float | None, stop: Callable[[MonitorState
         return view
 
     with Live(table(watcher.state), console=Console(), refresh_per_second=8, transient=True) as live:
-        return watcher.run(duration, lambda state: live.update(table(state)), stop=stop)
+        return watcher.run(duration, lambda state: live.update(table(state)), stop=stop, reconnect=reconnect)
 
 
 @main.command()

@@ -65,6 +65,7 @@ class MonitorState:
     corrupt: int = 0  #: lines with a bad checksum or cut short
     skipped: int = 0  #: jumps in the RAW sample index
     resets: int = 0  #: banners after the first
+    reconnects: int = 0  #: times the port went away and came back
     stat: dict[str, str] = field(default_factory=dict)  #: the last STAT line's counters
     stats: int = 0  #: STAT lines taken
     messages: list[str] = field(default_factory=list)  #: the last WARN and ERR lines
@@ -122,7 +123,8 @@ class MonitorState:
         rate = "-" if self.sample_rate_hz is None else f"{self.sample_rate_hz:.0f} Hz"
         lines.append(
             f"stream    {self.samples} samples at {rate} (board clock), dropped lines {self.dropped}, "
-            f"corrupt lines {self.corrupt}, samples skipped {self.skipped}, resets {self.resets}"
+            f"corrupt lines {self.corrupt}, samples skipped {self.skipped}, resets {self.resets}, "
+            f"reconnects {self.reconnects}"
         )
         if self.stat:
             lines.append("STAT      " + " ".join(f"{key}={value}" for key, value in self.stat.items()))
@@ -142,6 +144,7 @@ class Monitor:
         self._lines_since_stat = 0
         self._stat_wall: float | None = None
         self._base = (0, 0, 0)
+        self._started = False
         self._last_raw: RawSample | None = None
 
     def start(self, banner_timeout: float = 5.0, *, banner: Line | None = None) -> MonitorState:
@@ -156,8 +159,10 @@ class Monitor:
             state.calibration_crc = next(
                 (f.split("=", 1)[1] for f in setup.calibration.fields if f.startswith("crc=")), ""
             )
-        state.messages = [f"{line.kind.lower()} {','.join(line.fields)}" for line in setup.warnings][-MESSAGES_KEPT:]
-        if self._stat_wall is None:
+        told = [f"{line.kind.lower()} {','.join(line.fields)}" for line in setup.warnings]
+        state.messages = [*state.messages, *(m for m in told if m not in state.messages)][-MESSAGES_KEPT:]
+        if not self._started:  # the counts start here; a reset or a reconnect carries them on
+            self._started = True
             self._base = (self.port.corrupt, self.port.sequence.lost, self.port.banners)
         self._since_stat = 0
         self._stat_wall = None
@@ -260,15 +265,36 @@ class Monitor:
         on_update: Callable[[MonitorState], None] | None = None,
         *,
         stop: Callable[[MonitorState], bool] | None = None,
+        reconnect: float = 0.0,
     ) -> MonitorState:
         """Polls until `duration` board seconds of samples (None: until `stop` says so or
-        the port goes away); `on_update` after each read. Raises BoardError when the port
-        is lost."""
+        the port goes away); `on_update` after each read. A port that goes away is
+        waited for up to `reconnect` wall seconds (as `record` does) and the board taken
+        up again; else, or when it does not come back, BoardError."""
         while True:
             try:
                 state = self.poll()
             except (serial.SerialException, OSError) as error:
-                raise BoardError(f"lost {self.port.name} ({error})") from None
+                if reconnect <= 0:
+                    raise BoardError(f"lost {self.port.name} ({error})") from None
+                self.state.messages = [*self.state.messages, f"lost {self.port.name} ({error}): waiting for it"][
+                    -MESSAGES_KEPT:
+                ]
+                if on_update is not None:
+                    on_update(self.state)
+                try:
+                    self.port.reopen(reconnect)
+                except BoardError:
+                    raise BoardError(
+                        f"lost {self.port.name} ({error}); it did not come back within {reconnect:g} s"
+                    ) from None
+                self.state.reconnects += 1
+                self.state.sample = None
+                self._last_raw = None
+                if hasattr(self.port.truth, "restart"):
+                    self.port.truth.restart()  # type: ignore[union-attr]
+                self.start()
+                continue
             if self.port.idle and (failure := self.port.failure()):
                 raise BoardError(failure)
             if on_update is not None:
