@@ -71,8 +71,9 @@ def test_sigkill_loses_no_line_received(tmp_path: Path) -> None:
             while len(_rows(path)) < 100 and time.monotonic() < deadline and process.poll() is None:
                 time.sleep(0.1)
             assert process.poll() is None, (tmp_path / "stderr.txt").read_text()
-            bridge.hold()  # no more lines: everything sent is received once the pty is empty
-            while (bridge.unread() or len(_rows(path)) < len(sent) - sent.index(_rows(path)[0])) and (
+            bridge.hold()  # no more lines: everything sent is received once the pty is drained
+            assert bridge.held.wait(10.0)
+            while not (bridge.drained() and len(_rows(path)) >= len(sent) - sent.index(_rows(path)[0])) and (
                 time.monotonic() < deadline and process.poll() is None
             ):
                 time.sleep(0.05)

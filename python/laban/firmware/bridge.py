@@ -36,8 +36,8 @@ from .sim import LARGE_FLASH, UNO_FLASH, SimBoard, SimBoardEndedError, flash_siz
 
 __all__ = ["SimBridge", "SimTruth", "find_firmware", "flash_size_warned"]
 
-#: Wall seconds after the last write before an unplug: a pty hands the bytes written to
-#: its master to the slave a moment later.
+#: Wall seconds after the last write before the bytes count as landed: a pty hands the
+#: bytes written to its master to the slave a moment later.
 UNPLUG_SETTLE_S = 0.05
 
 
@@ -149,6 +149,8 @@ class SimBridge:
         self.unplugged = threading.Event()
         #: How many times the cable was pulled.
         self.pulls = 0
+        #: Set by the pump once hold() has stopped the board: no line is sent after it.
+        self.held = threading.Event()
         self._waiting_open = False
         self._last_write = 0.0
         self._thread: threading.Thread | None = None
@@ -199,11 +201,17 @@ class SimBridge:
 
     def hold(self, on: bool = True) -> None:
         """Stops the board's clock (no more lines; the program's input still goes in), or
-        lets it run again."""
+        lets it run again; `held` is set once the pump has stopped it."""
         if on:
             self._hold.set()
         else:
             self._hold.clear()
+            self.held.clear()
+
+    def drained(self) -> bool:
+        """Every byte written has reached the program (the pty hands the bytes written
+        to its master on a moment later: they must have landed, and been read)."""
+        return time.monotonic() - self._last_write > UNPLUG_SETTLE_S and self.unread() == 0
 
     def unread(self) -> int:
         """Bytes sent that the program has not read yet."""
@@ -240,10 +248,8 @@ class SimBridge:
         try:
             while not self._stop.is_set():
                 if self._unplug.is_set():
-                    # The program reads what was sent first (the pty hands written bytes
-                    # to the slave a moment later: they must have landed and been read).
-                    settled = time.monotonic() - self._last_write > UNPLUG_SETTLE_S
-                    if (self.unread() or not settled) and not self._replug.is_set():
+                    # The program reads what was sent first.
+                    if not self.drained() and not self._replug.is_set():
                         time.sleep(0.005)
                         continue
                     self._unplug.clear()
@@ -278,6 +284,7 @@ class SimBridge:
                     if data:
                         self.board.send(data)
                 if self._hold.is_set():
+                    self.held.set()
                     time.sleep(0.005)
                     continue
                 for line in self.board.run(self.step):

@@ -169,6 +169,14 @@ class Monitor:
         state.first_sample = None
         return state
 
+    def _restart(self, banner: Line | None) -> None:
+        """The board reset (its banner) or the port came back: its sample index starts again."""
+        self.state.sample = None
+        self._last_raw = None
+        if hasattr(self.port.truth, "restart"):
+            self.port.truth.restart()  # type: ignore[union-attr]
+        self.start(banner=banner)
+
     def poll(self) -> MonitorState:
         """Takes the lines that have come (waiting up to the port's timeout) into the state.
         A board that reset is put in raw mode again; raises BoardError when it cannot be."""
@@ -200,11 +208,7 @@ class Monitor:
                 elif line.kind == "HELLO":  # the board reset: raw mode again, from this banner
                     self.port.push_back(lines[position + 1 :])
                     self._decode(raw)
-                    state.sample = None
-                    self._last_raw = None
-                    if hasattr(self.port.truth, "restart"):
-                        self.port.truth.restart()  # type: ignore[union-attr]
-                    self.start(banner=line)
+                    self._restart(line)
                     break
             except (ProtocolError, ValueError):
                 self.port.corrupt += 1
@@ -289,11 +293,7 @@ class Monitor:
                         f"lost {self.port.name} ({error}); it did not come back within {reconnect:g} s"
                     ) from None
                 self.state.reconnects += 1
-                self.state.sample = None
-                self._last_raw = None
-                if hasattr(self.port.truth, "restart"):
-                    self.port.truth.restart()  # type: ignore[union-attr]
-                self.start()
+                self._restart(None)
                 continue
             if self.port.idle and (failure := self.port.failure()):
                 raise BoardError(failure)
