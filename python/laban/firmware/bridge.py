@@ -26,6 +26,7 @@ import tty
 import warnings
 from collections.abc import Callable
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +40,10 @@ __all__ = ["SimBridge", "SimTruth", "find_firmware", "flash_size_warned"]
 #: Wall seconds after the last write before the bytes count as landed: a pty hands the
 #: bytes written to its master to the slave a moment later.
 UNPLUG_SETTLE_S = 0.05
+#: Wall seconds from a reset made by an open (DTR) to the sketch's start: the time an
+#: Uno's bootloader listens first, shortened (optiboot waits about 1 s), so that the
+#: banner comes after the program has opened the port and emptied its input.
+BOOTLOADER_S = 0.25
 
 
 def find_firmware() -> Path:
@@ -152,6 +157,7 @@ class SimBridge:
         #: Set by the pump once hold() has stopped the board: no line is sent after it.
         self.held = threading.Event()
         self._waiting_open = False
+        self._boot: tuple[Literal["external", "power"], float] | None = None
         self._last_write = 0.0
         self._thread: threading.Thread | None = None
         #: Why the pump ended (an exception's text), or None.
@@ -268,13 +274,19 @@ class SimBridge:
                         continue
                     self._waiting_open = False
                     self.unplugged.clear()
-                    self.board.reset("power")
+                    self._boot = ("power", time.monotonic() + BOOTLOADER_S)
                 if self._reset.is_set():
                     self._reset.clear()
                     self.board.reset()
                 if self.reset_on_open and self._opened():
                     self.opens += 1
-                    self.board.reset()
+                    self._boot = ("external", time.monotonic() + BOOTLOADER_S)
+                if self._boot is not None:  # in the bootloader: the sketch starts a moment later
+                    if time.monotonic() < self._boot[1]:
+                        time.sleep(0.005)
+                        continue
+                    self.board.reset(self._boot[0])
+                    self._boot = None
                 readable, _, _ = select.select([self._master], [], [], 0)
                 if readable:
                     try:
