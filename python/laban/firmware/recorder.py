@@ -213,7 +213,7 @@ class Port:
         self.sequence.last = None  # what was lost while away is the gap, not sequence gaps
         last_error = "it did not come back"
         while True:
-            if os.path.exists(self.path):
+            if os.name == "nt" or os.path.exists(self.path):  # COM ports are not files
                 try:
                     self.handle = serial.Serial(self.path, self.handle.baudrate, timeout=0.1, exclusive=True)
                     return time.monotonic() - started
