@@ -20,13 +20,13 @@ STAMPS := build/stamps
 
 APT_PACKAGES := build-essential cmake ninja-build python3 python3-venv python3-dev \
 	gcc-avr avr-libc binutils-avr gcc-arm-none-eabi libnewlib-arm-none-eabi \
-	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm \
+	simavr libsimavr-dev libelf-dev pkg-config arduino-core-avr arduino-builder qemu-system-arm avrdude \
 	nodejs npm chromium chromium-driver clang libclang-rt-dev
 # Commands that show the apt packages are present (one per package group); libsimavr-dev,
 # arduino-core-avr and libclang-rt-dev (libFuzzer; no command) are checked through
 # pkg-config and their files below.
 APT_COMMANDS := gcc g++ cmake ninja avr-gcc avr-size arm-none-eabi-gcc arm-none-eabi-size simavr pkg-config \
-	arduino-builder qemu-system-arm node npm chromium chromedriver clang
+	arduino-builder qemu-system-arm avrdude node npm chromium chromedriver clang
 # Packages not installed when their command is already there from another source
 # (a Node.js from elsewhere brings its own npm, which Debian's npm package conflicts with).
 APT_KEPT_IF_PRESENT := node=nodejs npm=npm

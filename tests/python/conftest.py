@@ -6,6 +6,12 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# Property-based tests run the same examples on every run (a failure in CI is one that
+# reproduces here), write no example database, and assert no timing (no deadline).
+settings.register_profile("laban", derandomize=True, database=None, deadline=None)
+settings.load_profile("laban")
 
 ROOT = Path(__file__).resolve().parents[2]
 #: The recordings described in ../shared/data/README.md (not copied into the repository).

@@ -132,7 +132,13 @@ def small_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
 option_values = st.one_of(cells, st.floats(allow_nan=True, allow_infinity=True).map(str))
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    derandomize=True,
+    database=None,
+    max_examples=25,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
 @given(
     option=st.sampled_from(["--declination", "--lat", "--lon", "--date", "--filter", "-o", "--cal"]),
     value=option_values,

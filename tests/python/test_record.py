@@ -23,7 +23,7 @@ from firmware_sim import FIRMWARE, ROOT, require_built
 from laban import mpu6050, twin
 from laban.cli import main
 from laban.firmware.recorder import DEFAULT_RATE, Port, RecordError, RecordSummary, open_port, record
-from laban.logfile import LogWarning, read_log
+from laban.logfile import read_log
 
 SECONDS = 3.0
 
@@ -129,9 +129,7 @@ def test_a_killed_recording_keeps_every_row_so_far(tmp_path: Path) -> None:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
         errors.close()
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", LogWarning)  # a row cut by the kill is dropped
-        log = read_log(path)
+    log = read_log(path)  # no LogWarning (an error here): each batch of rows is one write(), never cut
     assert path.read_bytes().count(b"\n") >= seen
     header = path.read_bytes().split(b"\nt,", 1)[0].count(b"\n") + 1
     assert len(log) >= seen - header - 1
@@ -139,7 +137,7 @@ def test_a_killed_recording_keeps_every_row_so_far(tmp_path: Path) -> None:
     np.testing.assert_array_equal(np.diff(log.extra["sample"]), 1)
 
 
-def test_a_board_reset_ends_the_recording_with_its_rows(tmp_path: Path) -> None:
+def test_a_board_reset_is_taken_up_and_the_recording_goes_on(tmp_path: Path) -> None:
     path = tmp_path / "reset.csv"
     rows = 0
 
@@ -156,12 +154,16 @@ def test_a_board_reset_ends_the_recording_with_its_rows(tmp_path: Path) -> None:
 
     port: Port
     summary = _quiet(go)
-    assert summary.error is not None and "the board reset (external) during the recording" in summary.error
-    assert summary.resets == 1
+    assert summary.error is None and summary.resets == 1 and summary.reconnects == 0
+    assert any("the board reset (external)" in event for event in summary.events)
     log = read_log(path)
-    assert 50 <= len(log) < SECONDS * DEFAULT_RATE
-    assert log.meta["board_resets"] == 1
-    np.testing.assert_array_equal(np.diff(log.extra["sample"]), 1)
+    assert log.meta["board_resets"] == 1 and "gaps" in log.meta
+    assert len(log) == summary.rows >= SECONDS * DEFAULT_RATE
+    sample = log.extra["sample"].astype(np.int64)
+    restart = np.flatnonzero(np.diff(sample) != 1)
+    assert len(restart) == 1 and sample[restart[0] + 1] < sample[restart[0]], "one restart of the sample index"
+    assert restart[0] + 1 >= 50
+    assert np.all(np.diff(log.t) > 0), "t goes on across the reset"
 
 
 def test_a_missing_port_is_one_clear_line() -> None:

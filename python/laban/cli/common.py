@@ -60,7 +60,20 @@ def friendly_errors(command: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
+class LabanGroup(click.Group):
+    """The root group: a file name no system can open (a NUL byte in it: click's Path
+    type stats it while parsing, before any command's error boundary) is a usage error."""
+
+    def invoke(self, ctx: click.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except ValueError as error:
+            if "null byte" not in str(error):
+                raise
+            raise click.UsageError("a file name holds a NUL character, which no file system takes") from None
+
+
+@click.group(cls=LabanGroup, context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
 @click.version_option(__version__, "--version", "-V", prog_name="laban")
 @click.option("--debug", is_flag=True, help="Show the traceback of an error instead of its one-line message.")
 def main(debug: bool) -> None:

@@ -20,8 +20,9 @@ import time
 from dataclasses import dataclass
 
 from ..calibration import Calibration, CalibrationError
+from .connect import BANNER_TIMEOUT, BoardError, wait_banner
 from .protocol import Line, command, upload_chunks
-from .recorder import BANNER_TIMEOUT, Port, RecordError
+from .recorder import Port, RecordError
 
 __all__ = ["BoardCalibration", "Upload", "UploadError", "read_calibration", "reset_board", "send_upload_line",
            "upload_calibration", "wait_for_board"]  # fmt: skip
@@ -129,15 +130,13 @@ def upload_calibration(port: Port, calibration: Calibration, timeout: float = AN
 
 
 def wait_for_board(port: Port, timeout: float = BANNER_TIMEOUT) -> tuple[Line, list[Line]]:
-    """The banner and the boot's lines up to its CAP (opening an Uno's port resets it)."""
+    """The banner and the boot's lines up to its CAP (opening an Uno's port resets it):
+    connect.wait_banner, its failure an UploadError."""
     try:
-        hello, _ = port.wait(lambda line: line.kind == "HELLO", timeout, "banner")
-        cap, boot = port.wait(lambda line: line.kind == "CAP", 10.0, "capability line (CAP) after the banner")
-    except RecordError:
-        raise UploadError(
-            f"no Laban banner on {port.name} within {timeout:g} s: is the Laban firmware flashed? (laban flash)"
-        ) from None
-    return hello, [*boot, cap]
+        banner = wait_banner(port, timeout)
+    except BoardError as error:
+        raise UploadError(str(error)) from None
+    return banner.hello, [*banner.boot, banner.cap]
 
 
 def reset_board(port: Port, timeout: float = BANNER_TIMEOUT) -> tuple[Line, list[Line]]:

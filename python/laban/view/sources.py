@@ -21,9 +21,10 @@ from ..calibration.coverage import bin_centres
 from ..calibration.errors import CalibrationError
 from ..calibration.session import Place, resolve_place
 from ..estimators.batch import estimate
+from ..firmware.connect import BANNER_TIMEOUT
 from ..firmware.protocol import Attitude, Line, ProtocolError, RawSample, command
 from ..firmware.record import raw_to_log
-from ..firmware.recorder import BANNER_TIMEOUT, DEFAULT_OUT, DEFAULT_RATE, Port, RecordError, _start, open_port
+from ..firmware.recorder import DEFAULT_OUT, DEFAULT_RATE, Port, RecordError, open_port, start_raw_mode
 from ..geometry import euler_from_quaternion
 from ..logfile import Log, read_log
 from . import messages
@@ -193,7 +194,7 @@ class BoardSource(Source):
             self.port, self.baud, setup=self.setup, firmware=self.firmware, simulation=self.simulation, realtime=True
         ) as port:
             self.opened = port
-            setup = _start(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
+            setup = start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
             self.capability = setup.capability
             meta = self.simulation.log.meta if self.simulation is not None else {}
             place = place_of(meta, **self.place_options)
