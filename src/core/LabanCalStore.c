@@ -3,6 +3,7 @@
  * @brief Two slots, the marker written last (layout and order in LabanCalStore.h).
  */
 #include "LabanCalStore.h"
+#include "LabanConfig.h"
 
 #include <string.h>
 
@@ -39,7 +40,7 @@ uint16_t LabanCalStoreFingerprint(const LabanCalibrationSet *const set) {
     return crc;
 }
 
-static uint16_t SlotAddress(const LabanCalStore *const store, const uint8_t slot) {
+LABAN_NOINLINE static uint16_t SlotAddress(const LabanCalStore *const store, const uint8_t slot) {
     return (uint16_t)(store->base + (slot != 0 ? LABAN_CALSTORE_SLOT_SIZE : 0u));
 }
 
@@ -50,7 +51,7 @@ static uint8_t ReadByte(const LabanCalStore *const store, const uint16_t address
     return store->eeprom.read(store->eeprom.context, address);
 }
 
-static uint16_t ReadWord(const LabanCalStore *const store, const uint16_t address) {
+LABAN_NOINLINE static uint16_t ReadWord(const LabanCalStore *const store, const uint16_t address) {
     return (uint16_t)(ReadByte(store, address) | (uint16_t)ReadByte(store, (uint16_t)(address + 1u)) << 8);
 }
 
@@ -109,7 +110,7 @@ void LabanCalStoreInitialise(LabanCalStore *const store, const LabanEeprom *cons
     store->job = JOB_NONE;
 }
 
-LabanCalStoreReport LabanCalStoreLoad(LabanCalStore *const store, LabanCalibrationSet *const set) {
+LABAN_NOINLINE LabanCalStoreReport LabanCalStoreLoad(LabanCalStore *const store, LabanCalibrationSet *const set) {
     store->job = JOB_NONE;
     LabanCalibrationSetDefaults(set);
     const LabanCalStoreReport report = Scan(store);

@@ -184,7 +184,7 @@ static uint8_t HexValue(const char c) {
 }
 
 /* One more character taken, saturating. */
-static void Count(LabanCalText *const parser) {
+LABAN_NOINLINE static void Count(LabanCalText *const parser) {
     if (parser->taken < 0xFFFFu) {
         parser->taken++;
     }

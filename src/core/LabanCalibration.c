@@ -3,6 +3,7 @@
  * @brief out = M · (in - offset).
  */
 #include "LabanCalibration.h"
+#include "LabanConfig.h"
 
 #include <string.h>
 
@@ -84,6 +85,7 @@ float LabanCalibrationSetGetNumber(const LabanCalibrationSet *const set, const u
     return value;
 }
 
+LABAN_NOINLINE
 void LabanCalibrationSetSetNumber(LabanCalibrationSet *const set, const uint8_t index, const float value) {
     uint8_t mirror;
     if (index < LABAN_CALIBRATION_NUMBERS) {

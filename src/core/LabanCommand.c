@@ -39,7 +39,7 @@ static uint8_t FindName(const char *const text, const uint8_t length, const char
     return index;
 }
 
-void LabanCommandReaderClear(LabanCommandReader *const reader) {
+LABAN_NOINLINE void LabanCommandReaderClear(LabanCommandReader *const reader) {
     reader->length = 0;
     reader->overlong = false;
     reader->text[0] = '\0';
@@ -87,7 +87,7 @@ static int HexDigit(const char character) {
     return -1;
 }
 
-LabanCommand LabanCommandParse(const char *text, uint8_t length) {
+LABAN_NOINLINE LabanCommand LabanCommandParse(const char *text, uint8_t length) {
     LabanCommand command = {LABAN_COMMAND_EMPTY, text, 0};
     while (length > 0 && (text[length - 1] == ' ' || text[length - 1] == '\t')) {
         length--;

@@ -211,7 +211,7 @@ static bool AcceptField(LabanFilter *const filter, const float *const field, con
 
 /* Heading: the block's field turned into I and levelled; writes the heading
  * correction's drift (a turn about Up, seen in I, rad) for the bias, or leaves it zero. */
-static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial, const bool still,
+LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial, const bool still,
                            float *const drift) {
     const LabanFilterCoefficients *const c = &filter->coefficients;
     const float *const h = filter->heading;

@@ -1,10 +1,15 @@
 /**
  * @file LabanLevel.c
  * @brief Levelling and turning about the vertical.
+ *
+ * The helpers the estimator calls from several places are LABAN_NOINLINE: with the
+ * firmware's link-time optimisation each inlined copy would repeat its float calls on
+ * the ATmega328P (the same operations run either way).
  */
 #include "LabanLevel.h"
 
 #include "LabanAngle.h"
+#include "LabanConfig.h"
 #include "LabanVector.h"
 
 bool LabanLevelUprightTo(float *const q, const float *const v, float *const correction) {
@@ -57,7 +62,7 @@ LabanQuaternion LabanLevelTurnAboutUp(const LabanQuaternion turn, const LabanQua
     return result;
 }
 
-void LabanLevelTurnTo(float *const turn, const float angle) {
+LABAN_NOINLINE void LabanLevelTurnTo(float *const turn, const float angle) {
     /* The half angle's cosine and sine (LabanAngle: no libm). */
     LabanAngleSinCos(angle * (0.5f * LABAN_DEGREES_PER_RADIAN), &turn[1], &turn[0]);
 }
@@ -69,7 +74,7 @@ LabanQuaternion LabanLevelTurn(const float angle) {
     return q;
 }
 
-void LabanLevelCompose(float *const out, const float *const a, const float *const b) {
+LABAN_NOINLINE void LabanLevelCompose(float *const out, const float *const a, const float *const b) {
     float product[2];
     LabanLevelTurnProduct(product, a, b, 2);
     const float scale = 1.5f - 0.5f * LabanVectorSquares(product, 2);
@@ -77,9 +82,11 @@ void LabanLevelCompose(float *const out, const float *const a, const float *cons
     out[1] = product[1] * scale;
 }
 
-float LabanLevelAtan2(const float y, const float x) { return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE; }
+LABAN_NOINLINE float LabanLevelAtan2(const float y, const float x) {
+    return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE;
+}
 
-float LabanLevelHeadingError(const float x, const float y, const float limit) {
+LABAN_NOINLINE float LabanLevelHeadingError(const float x, const float y, const float limit) {
     const float error = LabanLevelAtan2(y, x);
     return error > limit ? limit : (error < -limit ? -limit : error);
 }
@@ -99,9 +106,11 @@ void LabanLevelDerive(float *const out, const float *const settings, const uint8
 
 float LabanLevelRate(const float timeConstant) { return timeConstant > 0.0f ? 1.0f / timeConstant : (float)INFINITY; }
 
-float LabanLevelSteadyGain(const float dt, const float rate) { return dt * rate < 1.0f ? dt * rate : 1.0f; }
+LABAN_NOINLINE float LabanLevelSteadyGain(const float dt, const float rate) {
+    return dt * rate < 1.0f ? dt * rate : 1.0f;
+}
 
-float LabanLevelGain(const float dt, const float rate, const float count, bool *const startUp) {
+LABAN_NOINLINE float LabanLevelGain(const float dt, const float rate, const float count, bool *const startUp) {
     const float steady = LabanLevelSteadyGain(dt, rate);
     const bool averaging = (count + 1.0f) * steady < 1.0f;
     if (startUp != NULL) {

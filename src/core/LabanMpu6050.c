@@ -67,7 +67,7 @@ LabanMpu6050DlpfInfo LabanMpu6050GetDlpfInfo(const LabanMpu6050Dlpf dlpf) {
     return table[index];
 }
 
-float LabanMpu6050InternalRate(const LabanMpu6050Dlpf dlpf) {
+LABAN_NOINLINE float LabanMpu6050InternalRate(const LabanMpu6050Dlpf dlpf) {
     /* The register map's CONFIG table: 8 kHz with the DLPF off (0, or the reserved 7). */
     return (dlpf == LABAN_MPU6050_DLPF_260_256HZ || (unsigned)dlpf >= LABAN_MPU6050_DLPF_COUNT) ? 8000.0f : 1000.0f;
 }

@@ -3,6 +3,7 @@
  * @brief Finding, setting up and reading the sensors over I2C (see the header).
  */
 #include "LabanSensors.h"
+#include "LabanConfig.h"
 
 #include <stddef.h>
 #include <string.h>
@@ -85,7 +86,7 @@ static LabanSensorsStatus Verify(const LabanI2c *const i2c, LabanSensorSetup *co
     return LABAN_SENSORS_OK;
 }
 
-LabanSensorsStatus LabanSensorsConfigureImu(const LabanI2c *const i2c, LabanSensorSetup *const setup,
+LABAN_NOINLINE LabanSensorsStatus LabanSensorsConfigureImu(const LabanI2c *const i2c, LabanSensorSetup *const setup,
                                             const LabanMpu6050Settings *const settings) {
     LabanMpu6050Settings noBypass = *settings;
     noBypass.i2cBypass = false;

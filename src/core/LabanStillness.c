@@ -26,6 +26,7 @@ static const uint8_t kDerived[] = {
     LABAN_LEVEL_ENTRY(5, LABAN_LEVEL_RADIANS | LABAN_LEVEL_SQUARE), /* rateChange2 */
 };
 
+LABAN_NOINLINE
 void LabanStillnessSetSettings(LabanStillness *const detector, const LabanStillnessSettings *const settings) {
     LabanLevelDerive(detector->coefficients.threshold2, &settings->gyroThreshold, kDerived, sizeof kDerived);
 }

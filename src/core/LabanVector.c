@@ -3,10 +3,11 @@
  * @brief Small-array arithmetic, one loop per operation.
  */
 #include "LabanVector.h"
+#include "LabanConfig.h"
 
 #include <math.h>
 
-void LabanVectorClear(float *const x, const size_t n) {
+LABAN_NOINLINE void LabanVectorClear(float *const x, const size_t n) {
     for (size_t i = 0; i < n; i++) {
         x[i] = 0.0f;
     }
