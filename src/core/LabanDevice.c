@@ -48,7 +48,7 @@ float LabanDeviceSampleRate(const LabanDevice *const device) {
     return LabanMpu6050SampleRate(device->settings.imu.dlpf, device->settings.imu.sampleRateDivider);
 }
 
-static float OutputRate(const LabanDevice *const device) {
+float LabanDeviceOutputRate(const LabanDevice *const device) {
     return device->outDivider == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)device->outDivider;
 }
 
@@ -143,7 +143,7 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
                     250u << (unsigned)settings->imu.gyroRange, (unsigned)settings->imu.dlpf);
     LabanLinePutFixed(line, LabanDeviceSampleRate(device), 1);
     LabanLinePutFlash(line, LABAN_TEXT(",out="));
-    LabanLinePutFixed(line, OutputRate(device), 1);
+    LabanLinePutFixed(line, LabanDeviceOutputRate(device), 1);
     LabanLineAppend(line, LABAN_TEXT(",magrate=%u,mode=%S,est=laban,cal=%S,calflags=%u,decl="),
                     chip == LABAN_MAG_NONE ? 0u : chip == LABAN_MAG_QMC5883L ? 100u : 75u,
                     LabanCommandModeName(device->mode),
@@ -180,9 +180,9 @@ void LabanDeviceCalibrationLine(LabanDevice *const device) {
 void LabanDeviceBusMessage(LabanDevice *const device, const LabanLineType type) {
     LABAN_DEVICE_SAY(device, type,
                      device->setup.lastResult == LABAN_I2C_TIMEOUT
-                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; check for a short and "
-                                      "the pull-ups; power-cycle the sensors")
-                         : LABAN_TEXT("bus,I2C transfer failed: check the wires and the pull-ups"));
+                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; check for shorts and "
+                                      "pull-ups; power-cycle")
+                         : LABAN_TEXT("bus,I2C transfer failed: check wires and pull-ups"));
 }
 
 static void ImuFailed(LabanDevice *const device, const LabanSensorsStatus status) {
@@ -190,16 +190,16 @@ static void ImuFailed(LabanDevice *const device, const LabanSensorsStatus status
     if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
                          LABAN_TEXT("nompu,MPU6050 not answering at 0x68 or 0x69: check SDA=A4 SCL=A5 VCC GND "
-                                    "(AD0 low for 0x68); trying again every 2 s"));
+                                    "and AD0 low; trying again every 2 s"));
     } else if (status == LABAN_SENSORS_UNSUPPORTED) {
         LabanDevicePrintUnsigned(device, LABAN_LINE_ERR,
-                                 LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X: not an MPU6050 register map "
-                                            "(fit an MPU6050 GY-521); trying again every 2 s"),
+                                 LABAN_TEXT("badid,chip at 0x%X has WHO_AM_I=0x%X: not an MPU6050 (fit a GY-521); "
+                                            "trying again every 2 s"),
                                  (unsigned)setup->imuAddress, (unsigned)setup->whoAmI, 0);
     } else if (status == LABAN_SENSORS_VERIFY) {
         LabanDevicePrintUnsigned(device, LABAN_LINE_ERR,
-                                 LABAN_TEXT("verify,MPU6050 register 0x%X reads 0x%X after writing 0x%X: check the "
-                                            "wiring and power; trying again every 2 s"),
+                                 LABAN_TEXT("verify,MPU6050 register 0x%X reads 0x%X (written 0x%X): check wiring and "
+                                            "power; trying again every 2 s"),
                                  (unsigned)setup->verifyRegister, (unsigned)setup->verifyRead,
                                  (unsigned)setup->verifyWritten);
     } else {
@@ -223,8 +223,8 @@ static void StartMagnetometer(LabanDevice *const device) {
         if (status == LABAN_SENSORS_OK && !fresh) {
             setup->magChip = LABAN_MAG_HMC5883L_NO_RDY;
             LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                             LABAN_TEXT("mag,HMC5883L look-alike at 0x1E never sets its data-ready bit (a DA5883?): "
-                                        "read on a 75 Hz timer instead"));
+                             LABAN_TEXT("mag,HMC5883L look-alike at 0x1E (DA5883?) without data-ready: read on a "
+                                        "75 Hz timer"));
         }
     }
     if (status == LABAN_SENSORS_OK) {
@@ -232,17 +232,16 @@ static void StartMagnetometer(LabanDevice *const device) {
     }
     if (setup->lookAlike == LABAN_LOOKALIKE_QMC5883P) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("mag,QMC5883P at 0x2C uses another register map that Laban does not drive: "
-                                    "roll and pitch only"));
+                         LABAN_TEXT("mag,QMC5883P at 0x2C (other registers) not supported: roll and pitch only"));
     } else if (setup->lookAlike == LABAN_LOOKALIKE_UNKNOWN_1E) {
         LabanDevicePrintUnsigned(device, LABAN_LINE_WARN,
-                                 LABAN_TEXT("badid,chip at 0x1E reads ID 0x%X%X%X not H43 (not an HMC5883L): roll and "
+                                 LABAN_TEXT("badid,chip at 0x1E has ID 0x%X%X%X (not an HMC5883L's H43): roll and "
                                             "pitch only"),
                                  (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
     } else if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("nomag,no magnetometer at 0x1E (HMC5883L) or 0x0D (QMC5883L) nor behind the "
-                                    "MPU6050 (GY-87): roll and pitch only; check its SDA SCL and VCC"));
+                         LABAN_TEXT("nomag,no magnetometer at 0x1E or 0x0D nor behind a GY-87's MPU6050: roll and "
+                                    "pitch only; check its SDA SCL and VCC"));
     } else {
         LabanDeviceBusMessage(device, LABAN_LINE_WARN);
     }
@@ -266,8 +265,8 @@ static bool StartSensors(LabanDevice *const device) {
     }
     if (LabanMpu6050GetSupport(setup->imuChip) != LABAN_MPU6050_SUPPORT_FULL) {
         LabanDevicePrintUnsigned(device, LABAN_LINE_WARN,
-                                 LABAN_TEXT("badid,chip at 0x%X answers WHO_AM_I=0x%X (not an MPU6050 but the same "
-                                            "registers): used as an MPU6050"),
+                                 LABAN_TEXT("badid,chip at 0x%X has WHO_AM_I=0x%X: used as an MPU6050 (same "
+                                            "registers)"),
                                  (unsigned)setup->imuAddress, (unsigned)setup->whoAmI, 0);
     }
     StartMagnetometer(device);
@@ -287,16 +286,15 @@ static void LoadCalibration(LabanDevice *const device) {
     device->storeStatus = LabanCalStoreLoad(&device->store, &device->calibration).status;
     switch (device->storeStatus) {
     case LABAN_CALSTORE_LOADED:
-        LABAN_DEVICE_SAY(device, LABAN_LINE_INFO, LABAN_TEXT("eeprom,calibration loaded from EEPROM"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_INFO, LABAN_TEXT("eeprom,calibration loaded"));
         break;
     case LABAN_CALSTORE_EMPTY:
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("eeprom,no calibration in EEPROM: uncalibrated (upload one: laban calibrate)"));
+                         LABAN_TEXT("eeprom,no calibration stored: uncalibrated (laban calibrate)"));
         break;
     default:
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("eeprom,calibration in EEPROM damaged or of another version: uncalibrated; "
-                                    "upload it again"));
+                         LABAN_TEXT("eeprom,stored calibration damaged or old: uncalibrated; upload it again"));
         break;
     }
 }
@@ -427,7 +425,7 @@ static void ScaleCounts(const int16_t *const counts, const float scale, float *c
 }
 
 /** One FIFO packet: decode, calibrate, fuse, and the mode's output. */
-static void ProcessSample(LabanDevice *const device, const uint8_t *const packet) {
+LABAN_NOINLINE static void ProcessSample(LabanDevice *const device, const uint8_t *const packet) {
     const LabanCalibrationSet *const calibration = &device->calibration;
     const LabanMpu6050Raw raw = LabanMpu6050ParseBurst(packet);
     /* Body frame, calibrated: gyroscope, accelerometer, field (NaN without a new one). */
@@ -510,12 +508,12 @@ LABAN_NOINLINE static void FifoOverflowed(LabanDevice *const device, const uint3
     }
     device->lastDrain = now;
     LABAN_DEVICE_PRINT(device, LABAN_LINE_WARN,
-                       LABAN_TEXT("fifo,MPU6050 FIFO overflowed (the loop was too slow): about %U samples lost"),
+                       LABAN_TEXT("fifo,MPU6050 FIFO overflowed (loop too slow): about %U samples lost"),
                        lost);
 }
 
 /** Reads and fuses what the FIFO holds (at most PACKETS_PER_POLL); whether there was work. */
-static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
+LABAN_NOINLINE static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
     uint16_t count = 0;
     bool overflow = false;
     if (LabanSensorsFifoCount(&device->io->i2c, &device->setup, &count, &overflow) != LABAN_SENSORS_OK) {
@@ -571,7 +569,7 @@ LABAN_NOINLINE static void ServeStat(LabanDevice *const device, const uint32_t n
     device->busy = 0;
 }
 
-void LabanDevicePoll(LabanDevice *const device) {
+LABAN_NOINLINE void LabanDevicePoll(LabanDevice *const device) {
     const uint32_t start = Now(device);
     LabanDeviceServeInput(device);
     if (!device->imuReady) {

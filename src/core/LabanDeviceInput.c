@@ -21,7 +21,7 @@
 typedef enum { SAVED_CALIBRATION = 0, SAVED_DECLINATION, SAVED_ERASE } Saved;
 
 static void Busy(LabanDevice *const device) {
-    LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("busy,still writing the EEPROM: send it again in a second"));
+    LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("busy,writing the EEPROM: send again in a second"));
 }
 
 static void StartSave(LabanDevice *const device, const Saved saved) {
@@ -85,7 +85,7 @@ static void CommandMode(LabanDevice *const device, const LabanCommand *const com
 static void CommandRate(LabanDevice *const device, const LabanCommand *const command) {
     float rate = 0.0f;
     if (!device->imuReady) {
-        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("nompu,no MPU6050: the rate cannot be set"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("nompu,no MPU6050: rate not set"));
         return;
     }
     if (!Argument(device, command, RATE_MIN, RATE_MAX, &rate)) {
@@ -110,8 +110,7 @@ static void CommandOut(LabanDevice *const device, const LabanCommand *const comm
     }
     LabanDeviceSetOutputRate(device, (uint16_t)(rate + 0.5f));
     device->outCount = 0;
-    const float actual = device->outDivider == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)device->outDivider;
-    LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("out,%.1f"), actual);
+    LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("out,%.1f"), LabanDeviceOutputRate(device));
 }
 
 static void CommandDeclination(LabanDevice *const device, const LabanCommand *const command) {
@@ -127,14 +126,13 @@ static void CommandDeclination(LabanDevice *const device, const LabanCommand *co
 
 static void CommandHelp(LabanDevice *const device) {
     /* Without the `$LB`: a field holds no `$` (docs/protocol.md). */
-    static const char lines[] LABAN_FLASH = "MODE att|raw|plot|motioncal|quiet: output mode\0"
-                                            "RATE Hz: fusion rate 4 to 500\0"
-                                            "OUT Hz: attitude lines per second (0: none)\0"
-                                            "DECL degrees: declination east positive (stored)\0"
-                                            "CONF: capability and calibration lines\0"
-                                            "CAL 2 flags and 35 numbers then its checksum: calibration upload "
-                                            "(ACK every 32 characters)\0"
-                                            "UNCAL: forget the stored calibration\0";
+    static const char lines[] LABAN_FLASH = "MODE att|raw|plot|motioncal|quiet\0"
+                                            "RATE Hz (4 to 500)\0"
+                                            "OUT Hz (0: none)\0"
+                                            "DECL degrees east\0"
+                                            "CONF\0"
+                                            "CAL 2 flags 35 numbers checksum (ACK each 32)\0"
+                                            "UNCAL\0";
     for (uint8_t index = 0; index < 7; index++) {
         LabanDevicePrintText(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index), 0);
     }
@@ -177,10 +175,10 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
         CommandHelp(device);
         break;
     case LABAN_COMMAND_BAD_CHECKSUM:
-        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,command checksum does not match: ignored"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,checksum does not match: ignored"));
         break;
     default:
-        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,unknown command: LBHELP lists them"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,LBHELP lists them"));
         break;
     }
 }
@@ -220,7 +218,7 @@ static void CalibrationCharacter(LabanDevice *const device, const char character
         StartSave(device, SAVED_CALIBRATION); /* answered when stored */
         return;
     }
-    LabanDevicePrintText(device, LABAN_LINE_ERR, LABAN_TEXT("cal,calibration refused (nothing changed): %S at field %u"),
+    LabanDevicePrintText(device, LABAN_LINE_ERR, LABAN_TEXT("cal,refused (nothing changed): %S at field %u"),
                          LabanTextListItem(calTextErrors, (uint8_t)LabanCalTextGetError(parser)),
                          (unsigned)LabanCalTextGetErrorField(parser));
     device->calibrationFailed = true;
@@ -267,7 +265,7 @@ void LabanDeviceCollectInput(LabanDevice *const device) {
         if (input == LABAN_COMMAND_LINE) {
             device->lineReady = true; /* carried out by LabanDeviceServeInput */
         } else if (input == LABAN_COMMAND_TOO_LONG) {
-            LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,command longer than 63 characters: ignored"));
+            LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,over 63 characters: ignored"));
             LabanCommandReaderClear(&device->input.command);
         } else if (input == LABAN_COMMAND_CALIBRATION) {
             BeginCalibration(device);

@@ -35,6 +35,9 @@ void LabanDevicePrintFloat(LabanDevice *device, LabanLineType type, const char *
 /** Fusion rate from the MPU6050 settings, Hz. */
 float LabanDeviceSampleRate(const LabanDevice *device);
 
+/** Lines per second the output divider gives, Hz (0: none). */
+float LabanDeviceOutputRate(const LabanDevice *device);
+
 /** Output lines every outDivider samples for `rate` lines per second (0: none). */
 void LabanDeviceSetOutputRate(LabanDevice *device, uint16_t rate);
 
