@@ -30,6 +30,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
 #include "LabanMath.h"
 
 #ifdef __cplusplus
@@ -37,7 +38,7 @@ extern "C" {
 #endif
 
 /** Result of an attitude function. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_ATTITUDE_OK = 0,
     LABAN_ATTITUDE_INVALID_ACCELEROMETER = 1, /**< zero, NaN or infinite accelerometer vector */
     LABAN_ATTITUDE_INVALID_MAGNETOMETER = 2,  /**< zero, NaN or infinite magnetometer vector */

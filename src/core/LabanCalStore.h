@@ -43,6 +43,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
 #include "LabanCalibration.h"
 
 #ifdef __cplusplus
@@ -71,7 +72,7 @@ typedef struct {
 #define LABAN_CALSTORE_SIZE (2u * LABAN_CALSTORE_SLOT_SIZE)
 
 /** What LabanCalStoreLoad found. In every case but LOADED the set is the defaults. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_CALSTORE_LOADED = 0,      /**< a record: the set holds it */
     LABAN_CALSTORE_EMPTY,           /**< nothing stored: a new board (EEPROM all 0xFF) or after an erase */
     LABAN_CALSTORE_CORRUPT,         /**< something there but no slot with a right CRC: damage, or another

@@ -47,6 +47,7 @@
 
 #include <stdint.h>
 
+#include "LabanConfig.h"
 #include "LabanCalibration.h"
 
 #ifdef __cplusplus
@@ -57,14 +58,14 @@ extern "C" {
 #define LABAN_CALTEXT_FIELD_MAX 16
 
 /** What LabanCalTextPush says after each character. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_CALTEXT_MORE = 0, /**< the line goes on */
     LABAN_CALTEXT_DONE,     /**< the line ended and is right: LabanCalTextGetSet has the result */
     LABAN_CALTEXT_ERROR,    /**< refused: LabanCalTextGetError says why, ..GetErrorField where */
 } LabanCalTextStatus;
 
 /** Why a line was refused. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_CALTEXT_ERROR_NONE = 0,
     LABAN_CALTEXT_ERROR_START,          /**< not "$LBCAL," (an empty line, another command) */
     LABAN_CALTEXT_ERROR_VERSION,        /**< the version is not 1 or 2 */

@@ -14,6 +14,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -22,7 +24,7 @@ extern "C" {
 #define LABAN_COMMAND_LENGTH 63
 
 /** What a character completed. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_COMMAND_MORE = 0,     /**< nothing yet */
     LABAN_COMMAND_LINE,         /**< a line is in text[0..length) */
     LABAN_COMMAND_TOO_LONG,     /**< a line longer than LABAN_COMMAND_LENGTH ended (it was dropped) */
@@ -37,7 +39,7 @@ typedef struct {
 } LabanCommandReader;
 
 /** Commands. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_COMMAND_EMPTY = 0,     /**< a blank line: ignored */
     LABAN_COMMAND_MODE,          /**< $LBMODE,<att|raw|plot|motioncal|quiet> */
     LABAN_COMMAND_RATE,          /**< $LBRATE,<Hz> */
@@ -61,7 +63,7 @@ typedef struct {
 } LabanCommand;
 
 /** Output modes, in the order of LabanCommandModeName. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_MODE_ATTITUDE = 0, /**< "att" */
     LABAN_MODE_RAW,          /**< "raw" */
     LABAN_MODE_PLOT,         /**< "plot" */

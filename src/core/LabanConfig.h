@@ -62,6 +62,19 @@ extern "C" {
 #define LABAN_STAGE(n) ((void)0)
 #endif
 
+/*
+ * Enumerations in one byte on the AVR (LABAN_ENUM between `enum` and its braces), as
+ * avr-gcc's -fshort-enums makes them: the Arduino IDE does not pass that option, and
+ * on the 8-bit core an enum of two bytes costs an instruction at every use. Every
+ * object of a build sees the same definition, so C and C++ agree on the sizes.
+ * Elsewhere enums keep their usual size.
+ */
+#if defined(__AVR__) && defined(__GNUC__)
+#define LABAN_ENUM __attribute__((packed))
+#else
+#define LABAN_ENUM
+#endif
+
 #ifndef LABAN_NOINLINE
 #if defined(__GNUC__)
 /** Keeps a function out of line (docs above); nothing on compilers without the attribute. */

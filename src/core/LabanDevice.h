@@ -21,6 +21,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
 #include "LabanAxisMap.h"
 #include "LabanCalStore.h"
 #include "LabanCalText.h"
@@ -52,7 +53,7 @@ typedef struct {
 } LabanDeviceIo;
 
 /** Why the board last started, for the banner. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_RESET_UNKNOWN = 0,
     LABAN_RESET_POWER,
     LABAN_RESET_EXTERNAL,

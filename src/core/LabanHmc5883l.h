@@ -21,6 +21,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
 #include "LabanMath.h"
 #include "LabanRegister.h"
 
@@ -32,7 +33,7 @@ extern "C" {
 #define LABAN_HMC5883L_ADDRESS 0x1E
 
 /** Register addresses. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_HMC5883L_REGISTER_CONFIG_A = 0x00,   /**< averaging, output rate, measurement mode */
     LABAN_HMC5883L_REGISTER_CONFIG_B = 0x01,   /**< gain */
     LABAN_HMC5883L_REGISTER_MODE = 0x02,       /**< high-speed I2C, operating mode */
@@ -58,7 +59,7 @@ typedef enum {
 #define LABAN_HMC5883L_STATUS_LOCK 0x02
 
 /** Samples averaged per output, configuration A bits 6:5. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_HMC5883L_AVERAGING_1 = 0,
     LABAN_HMC5883L_AVERAGING_2 = 1,
     LABAN_HMC5883L_AVERAGING_4 = 2,
@@ -66,7 +67,7 @@ typedef enum {
 } LabanHmc5883lAveraging;
 
 /** Output rate in continuous mode, configuration A bits 4:2. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_HMC5883L_RATE_0_75HZ = 0,
     LABAN_HMC5883L_RATE_1_5HZ = 1,
     LABAN_HMC5883L_RATE_3HZ = 2,
@@ -77,14 +78,14 @@ typedef enum {
 } LabanHmc5883lRate;
 
 /** Measurement mode (bias for self-test), configuration A bits 1:0. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_HMC5883L_MEASUREMENT_NORMAL = 0,
     LABAN_HMC5883L_MEASUREMENT_POSITIVE_BIAS = 1,
     LABAN_HMC5883L_MEASUREMENT_NEGATIVE_BIAS = 2,
 } LabanHmc5883lMeasurement;
 
 /** Gain, configuration B bits 7:5. Names give the recommended field range. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_HMC5883L_GAIN_0_88GA = 0, /**< ±0.88 Ga, 1370 LSB/Ga */
     LABAN_HMC5883L_GAIN_1_3GA = 1,  /**< ±1.3 Ga, 1090 LSB/Ga (chip default) */
     LABAN_HMC5883L_GAIN_1_9GA = 2,  /**< ±1.9 Ga, 820 LSB/Ga */
@@ -96,7 +97,7 @@ typedef enum {
 } LabanHmc5883lGain;
 
 /** Operating mode, mode register bits 1:0. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_HMC5883L_MODE_CONTINUOUS = 0,
     LABAN_HMC5883L_MODE_SINGLE = 1, /**< chip default after power-on */
     LABAN_HMC5883L_MODE_IDLE = 2,
@@ -183,7 +184,7 @@ void LabanHmc5883lDecodeMany(const uint8_t *data, size_t count, LabanHmc5883lGai
                              uint8_t *valid, uint8_t *flags);
 
 /** What the identification registers 0x0A..0x0C say. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_HMC5883L_ID_HMC5883L = 0, /**< 'H', '4', '3' */
     LABAN_HMC5883L_ID_NO_RESPONSE,  /**< all 0x00 or all 0xFF: nothing answered at 0x1E */
     LABAN_HMC5883L_ID_UNKNOWN,      /**< something else answered at 0x1E */

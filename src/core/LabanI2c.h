@@ -12,12 +12,14 @@
 
 #include <stdint.h>
 
+#include "LabanConfig.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 /** Outcome of one transfer. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_I2C_OK = 0,
     LABAN_I2C_NACK_ADDRESS, /**< nothing acknowledged the address: no part there (or unpowered, unwired) */
     LABAN_I2C_NACK_DATA,    /**< the part stopped acknowledging a byte */

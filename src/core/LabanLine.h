@@ -21,12 +21,14 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 /** Line types (docs/protocol.md); LABAN_LINE_PLAIN has no frame. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_LINE_HELLO = 0,
     LABAN_LINE_CAP,
     LABAN_LINE_INFO,

@@ -24,6 +24,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
 #include "LabanMath.h"
 #include "LabanRegister.h"
 
@@ -36,7 +37,7 @@ extern "C" {
 #define LABAN_MPU6050_ADDRESS_AD0_HIGH 0x69
 
 /** Register addresses. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_MPU6050_REGISTER_SMPLRT_DIV = 0x19,   /**< sample rate divider */
     LABAN_MPU6050_REGISTER_CONFIG = 0x1A,       /**< EXT_SYNC_SET, DLPF_CFG */
     LABAN_MPU6050_REGISTER_GYRO_CONFIG = 0x1B,  /**< self-test, FS_SEL */
@@ -76,7 +77,7 @@ typedef enum {
 #define LABAN_MPU6050_INT_FIFO_OVERFLOW 0x10
 
 /** Clock source, PWR_MGMT_1 bits 2:0. The datasheet recommends a gyro PLL over the 8 MHz oscillator. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_MPU6050_CLOCK_INTERNAL_8MHZ = 0,
     LABAN_MPU6050_CLOCK_PLL_GYRO_X = 1,
     LABAN_MPU6050_CLOCK_PLL_GYRO_Y = 2,
@@ -91,7 +92,7 @@ typedef enum {
  * / gyroscope bandwidths in Hz; LabanMpu6050GetDlpfInfo gives bandwidths, delays and
  * the gyro output rate of each.
  */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_MPU6050_DLPF_260_256HZ = 0,
     LABAN_MPU6050_DLPF_184_188HZ = 1, /**< the seed's choice (0x1A = 0x01), about 2 ms delay */
     LABAN_MPU6050_DLPF_94_98HZ = 2,
@@ -105,7 +106,7 @@ typedef enum {
 #define LABAN_MPU6050_DLPF_COUNT 7
 
 /** Gyroscope full-scale range, GYRO_CONFIG bits 4:3 (FS_SEL). */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_MPU6050_GYRO_RANGE_250DPS = 0,  /**< ±250 °/s, 131 LSB/(°/s) */
     LABAN_MPU6050_GYRO_RANGE_500DPS = 1,  /**< ±500 °/s, 65.5 LSB/(°/s), the seed's choice (0x1B = 0x08) */
     LABAN_MPU6050_GYRO_RANGE_1000DPS = 2, /**< ±1000 °/s, 32.8 LSB/(°/s) */
@@ -113,7 +114,7 @@ typedef enum {
 } LabanMpu6050GyroRange;
 
 /** Accelerometer full-scale range, ACCEL_CONFIG bits 4:3 (AFS_SEL). */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_MPU6050_ACCEL_RANGE_2G = 0,  /**< ±2 g, 16384 LSB/g */
     LABAN_MPU6050_ACCEL_RANGE_4G = 1,  /**< ±4 g, 8192 LSB/g */
     LABAN_MPU6050_ACCEL_RANGE_8G = 2,  /**< ±8 g, 4096 LSB/g, the seed's choice (0x1C = 0x10) */
@@ -255,7 +256,7 @@ void LabanMpu6050DecodeBursts(const uint8_t *bursts, size_t count, LabanMpu6050A
 float LabanMpu6050Temperature(int16_t raw);
 
 /** What a WHO_AM_I byte says about the chip at the MPU6050's address. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_MPU6050_CHIP_MPU6050 = 0,   /**< 0x68: a genuine MPU6050 (also MPU9150) */
     LABAN_MPU6050_CHIP_CLONE_0x98,    /**< 0x98: common GY-521 clone (same value as an ICM-20689) */
     LABAN_MPU6050_CHIP_CLONE_0x72,    /**< 0x72: GY-521 clone reported by users */
@@ -274,7 +275,7 @@ typedef enum {
 } LabanMpu6050Chip;
 
 /** How far Laban can use a chip. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_MPU6050_SUPPORT_FULL = 0,   /**< MPU6050: every formula applies */
     LABAN_MPU6050_SUPPORT_COMPATIBLE, /**< same accel/gyro registers and scales; temperature and DLPF differ */
     LABAN_MPU6050_SUPPORT_NONE,       /**< not usable with this driver */

@@ -32,6 +32,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -44,7 +46,7 @@ extern "C" {
 #define LABAN_NUMBER_UINT32_MAX 10
 
 /** What reading a number found. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_NUMBER_OK = 0,     /**< a finite number */
     LABAN_NUMBER_SYNTAX,     /**< not a decimal number: empty, junk, a sign or point alone, spaces */
     LABAN_NUMBER_NOT_FINITE, /**< "nan", "inf" (any case, signed), or beyond ±3.4028235e38 */

@@ -16,6 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
 #include "LabanMath.h"
 #include "LabanRegister.h"
 
@@ -27,7 +28,7 @@ extern "C" {
 #define LABAN_QMC5883L_ADDRESS 0x0D
 
 /** Register addresses. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_QMC5883L_REGISTER_DATA_X_LSB = 0x00, /**< start of the 6 data bytes: X, Y, Z, LSB first */
     LABAN_QMC5883L_REGISTER_STATUS = 0x06,     /**< DRDY, OVL, DOR */
     LABAN_QMC5883L_REGISTER_TEMP_LSB = 0x07,   /**< relative temperature, LSB first */
@@ -57,7 +58,7 @@ typedef enum {
 #define LABAN_QMC5883L_STATUS_DATA_SKIPPED 0x04 /**< DOR: a sample was overwritten before it was read */
 
 /** Over-sample ratio, control 1 bits 7:6 (larger: less noise, more current). */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_QMC5883L_OVERSAMPLE_512 = 0,
     LABAN_QMC5883L_OVERSAMPLE_256 = 1,
     LABAN_QMC5883L_OVERSAMPLE_128 = 2,
@@ -65,13 +66,13 @@ typedef enum {
 } LabanQmc5883lOversample;
 
 /** Field range, control 1 bits 5:4. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_QMC5883L_RANGE_2GA = 0, /**< ±2 Ga, 12000 LSB/Ga */
     LABAN_QMC5883L_RANGE_8GA = 1, /**< ±8 Ga, 3000 LSB/Ga */
 } LabanQmc5883lRange;
 
 /** Output data rate, control 1 bits 3:2. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_QMC5883L_RATE_10HZ = 0,
     LABAN_QMC5883L_RATE_50HZ = 1,
     LABAN_QMC5883L_RATE_100HZ = 2,
@@ -79,7 +80,7 @@ typedef enum {
 } LabanQmc5883lRate;
 
 /** Operating mode, control 1 bits 1:0. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_QMC5883L_MODE_STANDBY = 0,
     LABAN_QMC5883L_MODE_CONTINUOUS = 1,
 } LabanQmc5883lMode;
@@ -142,7 +143,7 @@ void LabanQmc5883lDecodeMany(const uint8_t *data, const uint8_t *status, size_t 
                              float *magnetometer, uint8_t *valid, uint8_t *fresh, uint8_t *skipped);
 
 /** What a byte read from CHIP_ID (0x0D) at address 0x0D says. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_QMC5883L_ID_QMC5883L = 0, /**< 0xFF */
     LABAN_QMC5883L_ID_UNKNOWN,      /**< anything else */
 } LabanQmc5883lIdentity;

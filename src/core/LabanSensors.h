@@ -20,6 +20,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "LabanConfig.h"
 #include "LabanHmc5883l.h"
 #include "LabanI2c.h"
 #include "LabanMpu6050.h"
@@ -35,7 +36,7 @@ extern "C" {
 #define LABAN_SENSORS_FIFO_SIZE 1024
 
 /** The magnetometer found. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_MAG_NONE = 0,
     LABAN_MAG_HMC5883L,        /**< at 0x1E, ID 'H43' */
     LABAN_MAG_HMC5883L_NO_RDY, /**< at 0x1E, ID 'H43', but its status never shows RDY (a "DA5883"): read on time */
@@ -43,7 +44,7 @@ typedef enum {
 } LabanMagChip;
 
 /** Chips found that Laban names but does not drive. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_LOOKALIKE_NONE = 0,
     LABAN_LOOKALIKE_QMC5883P,  /**< at 0x2C, register 0x00 = 0x80: another register map */
     LABAN_LOOKALIKE_UNKNOWN_1E, /**< something at 0x1E whose ID is not 'H43' */
@@ -56,7 +57,7 @@ typedef enum {
 #define LABAN_QMC5883P_CHIP_ID 0x80
 
 /** Outcome of a step. */
-typedef enum {
+typedef enum LABAN_ENUM {
     LABAN_SENSORS_OK = 0,
     LABAN_SENSORS_MISSING,     /**< no acknowledge at any address tried */
     LABAN_SENSORS_BUS,         /**< the bus timed out or failed mid-transfer (result in lastResult) */
