@@ -513,7 +513,7 @@ LABAN_NOINLINE static void FifoOverflowed(LabanDevice *const device, const uint3
 }
 
 /** Reads and fuses what the FIFO holds (at most PACKETS_PER_POLL); whether there was work. */
-LABAN_NOINLINE static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
+static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
     uint16_t count = 0;
     bool overflow = false;
     if (LabanSensorsFifoCount(&device->io->i2c, &device->setup, &count, &overflow) != LABAN_SENSORS_OK) {

@@ -2,9 +2,10 @@
  * @file LabanLevel.c
  * @brief Levelling and turning about the vertical.
  *
- * The helpers the estimator calls from several places are LABAN_NOINLINE: with the
- * firmware's link-time optimisation each inlined copy would repeat its float calls on
- * the ATmega328P (the same operations run either way).
+ * The gains and the turn the estimator calls from several places are LABAN_NOINLINE:
+ * with the firmware's link-time optimisation each inlined copy would repeat its float
+ * calls on the ATmega328P (the same operations run either way; each choice measured
+ * on the firmware's link, flash and peak stack, docs/firmware.md).
  */
 #include "LabanLevel.h"
 
@@ -74,7 +75,7 @@ LabanQuaternion LabanLevelTurn(const float angle) {
     return q;
 }
 
-LABAN_NOINLINE void LabanLevelCompose(float *const out, const float *const a, const float *const b) {
+void LabanLevelCompose(float *const out, const float *const a, const float *const b) {
     float product[2];
     LabanLevelTurnProduct(product, a, b, 2);
     const float scale = 1.5f - 0.5f * LabanVectorSquares(product, 2);
@@ -82,11 +83,11 @@ LABAN_NOINLINE void LabanLevelCompose(float *const out, const float *const a, co
     out[1] = product[1] * scale;
 }
 
-LABAN_NOINLINE float LabanLevelAtan2(const float y, const float x) {
+float LabanLevelAtan2(const float y, const float x) {
     return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE;
 }
 
-LABAN_NOINLINE float LabanLevelHeadingError(const float x, const float y, const float limit) {
+float LabanLevelHeadingError(const float x, const float y, const float limit) {
     const float error = LabanLevelAtan2(y, x);
     return error > limit ? limit : (error < -limit ? -limit : error);
 }
