@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
@@ -22,14 +21,11 @@ TEST_DATA = ROOT / "tests" / "data"
 
 @pytest.fixture(scope="session")
 def shared_data() -> Path:
-    """The whole public recordings, for the checks over whole datasets. Missing, they fail
-    those checks (a skip would hide them), unless LABAN_WITHOUT_SHARED=1 says that this
-    clone runs without them on purpose: then each says so in one line."""
+    """The whole public recordings, for the checks over whole datasets: where they are
+    absent (a clone on its own, issue 11) each of those checks says so in one line
+    instead of running; where they are present (here, CI) they run."""
     if not SHARED_DATA.is_dir():
-        message = f"the whole recordings are not at {SHARED_DATA}: this check needs them"
-        if os.environ.get("LABAN_WITHOUT_SHARED") == "1":
-            pytest.skip(f"{message} (LABAN_WITHOUT_SHARED=1)")
-        pytest.fail(f"{message}; set LABAN_WITHOUT_SHARED=1 to run the others without them")
+        pytest.skip(f"the whole recordings are not at {SHARED_DATA} (a clone on its own): this check needs them")
     return SHARED_DATA
 
 
