@@ -26,7 +26,8 @@ from firmware_sim import FIRMWARE, require_built
 from laban import twin
 from laban.calibration.calfile import Calibration
 from laban.cli import main
-from laban.firmware.recorder import BANNER_TIMEOUT, DEFAULT_OUT, DEFAULT_RATE, _start, open_port
+from laban.firmware.connect import BANNER_TIMEOUT
+from laban.firmware.recorder import DEFAULT_OUT, DEFAULT_RATE, open_port, start_raw_mode
 from laban.logfile import write_log
 from laban.view import ViewServer, messages, static_dir
 from laban.view.disturbance import Expected, FieldCheck
@@ -249,7 +250,7 @@ def test_an_upload_is_stored_and_read_back_by_the_firmware(built: None) -> None:
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*over the Uno's.*")
         with open_port("sim", duration=20.0, firmware=FIRMWARE) as port:
-            _start(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
+            start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
             others: list[str] = []
             steps: list[float] = []
             result = upload_calibration(port, line, on_line=lambda got: others.append(got.kind), progress=steps.append)
