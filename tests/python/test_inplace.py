@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from scipy.spatial.transform import Rotation
 
 from calibration_lines import random_calibration
 from firmware_sim import FIRMWARE, require_built
@@ -145,6 +146,37 @@ def test_the_demo_writes_a_self_contained_report(demo: board_demo.BoardDemo) -> 
         assert (demo.output / name).is_file()
     written = Calibration.read(demo.output / "calibration.json")
     assert written.fingerprint() == demo.calibration.after_reset.crc  # type: ignore[union-attr]
+
+
+def test_record_on_the_board_calibrated_in_place_gives_estimates_that_follow_the_truth(
+    demo: board_demo.BoardDemo, tmp_path: Path
+) -> None:
+    """Issue 10's bar: `laban record --port sim --scenario tour --duration 30` gives a log
+    whose board estimates (its ATT lines) match the twin's truth: here on the demo's
+    board after its calibration in place (its EEPROM), as a user would record it. An
+    uncalibrated board is 20° off in heading (hard iron), which no estimator can undo."""
+    eeprom = tmp_path / "board.eeprom"
+    shutil.copy(demo.output / "board.eeprom", eeprom)
+    log_file = tmp_path / "tour.csv"
+    arguments = ["record", "--port", "sim", "--setup", "gy87", "--seed", "3", "--eeprom", str(eeprom)]
+    arguments += ["--firmware", str(FIRMWARE), "--scenario", "tour", "--duration", "30", "-o", str(log_file)]
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+        result = CliRunner().invoke(main, arguments)
+    assert result.exit_code == 0, result.output
+    log = read_log(log_file)
+    assert log.meta["calibration"] == "eeprom" and log.euler is not None and log.truth is not None
+    assert log.t[-1] - log.t[0] > 29.0
+    shown = ~np.isnan(log.euler[:, 0]) & (log.t - log.t[0] > 1.0)  # the rows with an ATT line, after start-up
+    truth = Rotation.from_quat(log.truth[shown][:, [1, 2, 3, 0]]).as_euler("ZYX", degrees=True)
+    heading_truth = np.mod(-truth[:, 0], 360.0)  # NWU yaw counter-clockwise -> compass heading clockwise
+    errors = np.column_stack(
+        [log.euler[shown, 0] - truth[:, 2], log.euler[shown, 1] - truth[:, 1], log.euler[shown, 2] - heading_truth]
+    )
+    errors = (errors + 180.0) % 360.0 - 180.0
+    rms = np.sqrt(np.mean(errors**2, axis=0))
+    assert shown.sum() > 600
+    assert rms[0] < 1.5 and rms[1] < 1.5 and rms[2] < 1.5, f"roll, pitch, heading RMS {rms} degrees"
 
 
 def test_a_damaged_piece_or_a_wrong_checksum_is_refused_and_the_old_calibration_kept(

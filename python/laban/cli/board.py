@@ -34,6 +34,11 @@ from .common import friendly_errors, main
     help="Seconds to wait for a port that went away (a cable pulled) to come back; 0: stop there.",
 )
 @click.option("--firmware", type=click.Path(dir_okay=False, exists=True, path_type=Path), help="sim: the ELF.")
+@click.option(
+    "--eeprom",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="sim: the board's EEPROM file (e.g. one `laban calibrate --port sim --eeprom FILE` wrote); default erased.",
+)
 @friendly_errors
 def record(
     port: str,
@@ -47,6 +52,7 @@ def record(
     seed: int,
     reconnect: float,
     firmware: Path | None,
+    eeprom: Path | None,
 ) -> None:
     """Records a board's raw samples and its own estimates into a Laban log.
 
@@ -59,12 +65,16 @@ def record(
     for it to come back (--reconnect), waits for the banner of the board that reset
     and goes on in the same log, saying so and counting the gap; a board reset with
     the port open is taken up the same way. --port sim runs the real firmware in the simulated
-    board behind a pseudo-terminal and adds the twin's truth columns.
+    board behind a pseudo-terminal and adds the twin's truth columns; its EEPROM is
+    erased (no calibration) unless --eeprom gives one, e.g. from a calibration in place.
     """
     from tqdm import tqdm
 
     from ..firmware.recorder import RecordError, RecordSummary, open_port
     from ..firmware.recorder import record as record_log
+    from ..outputs import check_output
+
+    check_output(output, [eeprom, firmware])  # before the board is opened: nothing recorded into a bad place
 
     bar = tqdm(total=round(duration, 2), unit="s", desc="record", disable=None, leave=False, bar_format=None)
 
@@ -80,7 +90,7 @@ def record(
 
     try:
         options = {"scenario": scenario, "seed": seed, "duration": duration, "setup": setup, "rate": rate}
-        with open_port(port, baud, firmware=firmware, **options) as p:  # type: ignore[arg-type]
+        with open_port(port, baud, firmware=firmware, eeprom=eeprom, **options) as p:  # type: ignore[arg-type]
             summary = record_log(
                 p, output, duration, rate=rate, out=out_rate, progress=show, reconnect=reconnect, say=say
             )

@@ -21,7 +21,10 @@ def _show_warning(message: Warning | str, category: type[Warning], *args: object
 
 
 def os_error_message(error: OSError) -> str:
-    """One line for a failed file operation: the file, the reason and what to do."""
+    """One line for a failed file operation: the file, the reason and what to do (an
+    error raised with its own message, no errno, already says them)."""
+    if error.errno is None and error.args:
+        return str(error)
     where = f"{error.filename}: " if error.filename is not None else ""
     reason = error.strerror or str(error)
     return f"{where}{reason}; check the path, its permissions and the free space, then run again"
