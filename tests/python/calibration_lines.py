@@ -1,10 +1,14 @@
-"""Helpers of the calibration-line and EEPROM tests: plausible random calibrations, and
-the parser's result as the line's 35 numbers."""
+"""Helpers of the calibration-line and EEPROM tests: plausible random calibrations, the
+parser's result as the line's 35 numbers, and an independent fingerprint of a line."""
 
 from __future__ import annotations
 
+import binascii
+import struct
+
 import numpy as np
 
+from laban import _core
 from laban.calibration import Calibration
 
 PARTS = ("gyro_bias", "gyro_matrix", "accel", "mag", "declination", "field")
@@ -49,3 +53,17 @@ def parsed_numbers(data: dict[str, object]) -> np.ndarray:
             [data["declination_deg"], data["field_ut"]],
         ]
     ).astype(np.float64)
+
+
+def reference_fingerprint(line: str) -> int:
+    """The board's fingerprint of `line` computed independently of the C store: the
+    CRC-16/CCITT-FALSE (binascii) of the flags byte and the 38 float32 (struct,
+    little-endian) of the set the firmware's parser reads from the line."""
+    data = _core.parse_calibration_line(line)
+    names = ("gyro_bias", "gyro_matrix", "accel_offset", "accel_matrix", "hard_iron", "soft_iron")
+    floats = [float(x) for name in names for x in np.ravel(np.asarray(data[name], dtype=np.float64))]
+    floats += [float(np.float64(data[name])) for name in ("declination_deg", "field_ut")]  # type: ignore[arg-type]
+    assert len(floats) == 38
+    flags = data["flags"]
+    assert isinstance(flags, int)
+    return binascii.crc_hqx(struct.pack("<B38f", flags, *floats), 0xFFFF)

@@ -1,22 +1,21 @@
 """The real firmware's calibration upload and EEPROM (docs/protocol.md, docs/calibration.md):
 a `$LBCAL` line from laban.calibration, sent in acknowledged pieces, is answered with the
-fingerprint of what the board holds, computed here from the same line read by the C
-parser; it survives a reset; a write cut at any byte leaves the old or the new
+fingerprint of what the board holds (the host's Calibration.fingerprint, and once an
+independent CRC of the floats the parser reads); it survives a reset; a write cut at any byte leaves the old or the new
 calibration, never a mix; a damaged EEPROM gives a warning and the defaults."""
 
 from __future__ import annotations
 
-import binascii
 import re
-import struct
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from calibration_lines import random_calibration
+from calibration_lines import random_calibration, reference_fingerprint
 from firmware_sim import board, checked, is_hello, of_kind, require_built, upload
 from laban import _core
+from laban.calibration import Calibration
 from laban.firmware import SimBoard
 from laban.twin import Simulation, simulate
 
@@ -31,19 +30,6 @@ def built() -> None:
 @pytest.fixture(scope="module")
 def twin() -> Simulation:
     return simulate("static", 40.0, rate=200.0, seed=4)
-
-
-def fingerprint(line: str) -> int:
-    """CRC-16/CCITT-FALSE of the flags byte and the 38 float32 (little-endian) of the
-    set the C parser reads from `line` (LabanCalStoreFingerprint)."""
-    data = _core.parse_calibration_line(line)
-    names = ("gyro_bias", "gyro_matrix", "accel_offset", "accel_matrix", "hard_iron", "soft_iron")
-    floats = [float(x) for name in names for x in np.ravel(np.asarray(data[name], dtype=np.float64))]
-    floats += [float(np.float64(data[name])) for name in ("declination_deg", "field_ut")]  # type: ignore[arg-type]
-    assert len(floats) == 38
-    flags = data["flags"]
-    assert isinstance(flags, int)
-    return binascii.crc_hqx(struct.pack("<B38f", flags, *floats), 0xFFFF)
 
 
 def stored(b: SimBoard) -> tuple[str, int]:
@@ -62,7 +48,8 @@ def test_an_upload_is_answered_with_its_fingerprint_and_kept_over_a_reset(twin: 
     rng = np.random.default_rng(21)
     calibration = random_calibration(rng)
     line = calibration.upload_line()
-    expected = fingerprint(line)
+    expected = calibration.fingerprint()
+    assert expected == reference_fingerprint(line)
     eeprom = tmp_path / "board.eeprom"
     with board(simulation=twin, eeprom=eeprom) as b:
         b.wait_line(b"$LBCAP")
@@ -98,14 +85,15 @@ def test_a_write_cut_at_any_byte_leaves_the_old_or_the_new_calibration(twin: Sim
     slot: at boot the board uses the calibration it had or the new one, whole (its
     fingerprint is one of the two), the old one before the last byte, the new one after."""
     rng = np.random.default_rng(5)
-    line = random_calibration(rng).upload_line()
+    calibration = random_calibration(rng)
     with board(simulation=twin) as b:
         b.wait_line(b"$LBCAP")
-        assert upload(b, line).text.startswith(b"$LBOK")
-        old = fingerprint(line)
+        assert upload(b, calibration.upload_line()).text.startswith(b"$LBOK")
+        old = calibration.fingerprint()
         for where in ("first", "second", "middle", "next to last", "last") * 2:
-            line = random_calibration(rng).upload_line()  # a new one each time: every byte changes
-            new = fingerprint(line)
+            calibration = random_calibration(rng)  # a new one each time: every byte changes
+            line = calibration.upload_line()
+            new = calibration.fingerprint()
             image = b.eeprom()
             writes = sum(x != y for x, y in zip(image, _core.eeprom_save_line(image, 0, line), strict=True))
             assert writes > 100
@@ -135,14 +123,8 @@ def test_a_damaged_eeprom_gives_a_warning_and_the_defaults(twin: Simulation, tmp
     eeprom.write_bytes(bytes(image))
     with board(simulation=twin, eeprom=eeprom) as b:
         b.wait_line(b"$LBCAP")
-        assert stored(b) == ("defaults", fingerprint(_defaults_line()))
+        assert stored(b) == ("defaults", Calibration().fingerprint())
         b.stop()
     warnings = of_kind(checked(b.lines), "WARN")
     assert len(warnings) == 1 and warnings[0].fields[0] == "eeprom", warnings
     assert "damaged" in warnings[0].fields[1] and "upload it again" in warnings[0].fields[1]
-
-
-def _defaults_line() -> str:
-    from laban.calibration import Calibration
-
-    return Calibration().upload_line()

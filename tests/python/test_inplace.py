@@ -9,9 +9,7 @@ already holds a calibration."""
 
 from __future__ import annotations
 
-import binascii
 import shutil
-import struct
 import warnings
 from collections.abc import Iterator
 from pathlib import Path
@@ -20,9 +18,9 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from calibration_lines import random_calibration
+from calibration_lines import random_calibration, reference_fingerprint
 from firmware_sim import FIRMWARE, require_built
-from laban import _core, board_demo
+from laban import board_demo
 from laban.calibration import Calibration, CalibrationError, calibrate_log, place_at
 from laban.calibration.guidance import Guidance
 from laban.cli import main
@@ -31,17 +29,6 @@ from laban.firmware.recorder import open_port
 from laban.firmware.upload import read_calibration, send_upload_line, upload_calibration, wait_for_board
 from laban.logfile import Log, read_log
 from laban.twin import DEFAULT_PLACE, simulate
-
-
-def reference_fingerprint(line: str) -> int:
-    """CRC-16/CCITT-FALSE (binascii) of the flags byte and the 38 float32 the parser reads."""
-    data = _core.parse_calibration_line(line)
-    names = ("gyro_bias", "gyro_matrix", "accel_offset", "accel_matrix", "hard_iron", "soft_iron")
-    floats = [float(x) for name in names for x in np.ravel(np.asarray(data[name], dtype=np.float64))]
-    floats += [float(data[name]) for name in ("declination_deg", "field_ut")]  # type: ignore[arg-type]
-    flags = data["flags"]
-    assert isinstance(flags, int)
-    return binascii.crc_hqx(struct.pack("<B38f", flags, *floats), 0xFFFF)
 
 
 def test_the_hosts_fingerprint_is_the_crc_of_the_parsed_floats() -> None:

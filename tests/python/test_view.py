@@ -26,13 +26,13 @@ from firmware_sim import FIRMWARE, require_built
 from laban import twin
 from laban.calibration.calfile import Calibration
 from laban.cli import main
-from laban.firmware.recorder import BANNER_TIMEOUT, DEFAULT_OUT, DEFAULT_RATE, _start, open_port
+from laban.firmware.recorder import BANNER_TIMEOUT, DEFAULT_OUT, DEFAULT_RATE, open_port, start_raw_mode
+from laban.firmware.upload import UploadError, upload_calibration
 from laban.logfile import write_log
 from laban.view import ViewServer, messages, static_dir
 from laban.view.disturbance import Expected, FieldCheck
 from laban.view.sources import BoardSource, LogSource
 from laban.view.sphere import SphereSession
-from laban.view.upload import fingerprint, upload_calibration
 
 
 def scipy_heading(q: Any) -> float:
@@ -245,18 +245,22 @@ def built() -> None:
 
 
 def test_an_upload_is_stored_and_read_back_by_the_firmware(built: None) -> None:
-    line = random_calibration(np.random.default_rng(8)).upload_line()
+    calibration = random_calibration(np.random.default_rng(8))
+    refused = replace(calibration, soft_iron=np.zeros((3, 3)))
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*over the Uno's.*")
         with open_port("sim", duration=20.0, firmware=FIRMWARE) as port:
-            _start(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
+            start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
             others: list[str] = []
             steps: list[float] = []
-            result = upload_calibration(port, line, on_line=lambda got: others.append(got.kind), progress=steps.append)
-            # A line the firmware's parser would refuse is refused here, by the same C parser, before a byte goes.
-            with pytest.raises(ValueError, match="format version"):
-                upload_calibration(port, line.replace(",2,", ",9,", 1)[:-3] + "*00")
-    assert result.crc == fingerprint(line)[1] and "read back" in result.text
+            result = upload_calibration(
+                port, calibration, on_line=lambda got: others.append(got.kind), progress=steps.append
+            )
+            # One the firmware's parser would refuse is refused here, by the same C parser, before a byte goes.
+            with pytest.raises(UploadError, match="would refuse"):
+                upload_calibration(port, refused)
+    assert result.verified and result.stored.crc == calibration.fingerprint()
+    assert f"crc={calibration.fingerprint():04X}" in result.report() and "read back" in result.report()
     assert "RAW" in others, "the board kept streaming during the upload, and the lines were handed on"
     assert steps == sorted(steps) and steps[-1] == 1.0
 
@@ -290,7 +294,7 @@ def test_the_pages_upload_button_stores_the_spheres_fit_on_the_board(
     fitted = tumbled.calibration()
     assert fitted is not None
     expected = Calibration().merged(fitted)
-    assert f"crc={fingerprint(expected.upload_line())[1]:04X}" in uploads[-1]["text"]
+    assert f"crc={expected.fingerprint():04X}" in uploads[-1]["text"]
 
 
 # --- the command -------------------------------------------------------------------------------

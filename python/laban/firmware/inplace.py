@@ -141,10 +141,7 @@ class InPlaceCalibration:
         result = upload_calibration(self.port, calibration)
         self.outcome.upload = result
         if not result.verified:
-            raise UploadError(
-                f"the board holds another calibration than the one sent (host {result.fingerprint:04X}, board's "
-                f"answer {result.answered:04X}, read back {result.stored.crc:04X}): upload again"
-            )
+            raise UploadError(result.report())
         reset_board(self.port)
         self.outcome.after_reset = read_calibration(self.port)
         if not self.outcome.verified:

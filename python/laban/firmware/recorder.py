@@ -279,8 +279,17 @@ class Port:
         """Lines taken from lines() but not used: the next lines() gives them first."""
         self._pushback = lines + self._pushback
 
-    def wait(self, accept: Callable[[Line], bool], timeout: float, what: str) -> tuple[Line, list[Line]]:
-        """The first line accepted within `timeout` wall seconds, and the lines before it."""
+    def wait(
+        self,
+        accept: Callable[[Line], bool],
+        timeout: float,
+        what: str,
+        *,
+        on_line: Callable[[Line], None] | None = None,
+    ) -> tuple[Line, list[Line]]:
+        """The first line accepted within `timeout` wall seconds, and the lines before it
+        (each also handed to `on_line` as it arrives: a live display keeps moving).
+        Raises RecordError at the timeout, or as soon as the other end is gone for good."""
         deadline = time.monotonic() + timeout
         before: list[Line] = []
         while time.monotonic() < deadline:
@@ -289,6 +298,10 @@ class Port:
                     self._pushback = pending[index + 1 :]
                     return line, before
                 before.append(line)
+                if on_line is not None:
+                    on_line(line)
+            if self.idle and (failure := self.failure()):
+                raise RecordError(f"no {what} from {self.name}: {failure}")
         raise RecordError(f"no {what} from {self.name} within {timeout:g} s")
 
 

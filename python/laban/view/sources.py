@@ -25,13 +25,13 @@ from ..firmware.connect import BANNER_TIMEOUT
 from ..firmware.protocol import Attitude, Line, ProtocolError, RawSample, command
 from ..firmware.record import raw_to_log
 from ..firmware.recorder import DEFAULT_OUT, DEFAULT_RATE, Port, RecordError, open_port, start_raw_mode
+from ..firmware.upload import UploadError, calibration_from_cal_line, upload_calibration
 from ..geometry import euler_from_quaternion
 from ..logfile import Log, read_log
 from . import messages
 from .disturbance import Expected, FieldCheck
 from .messages import Message
 from .sphere import SphereSession
-from .upload import UploadError, calibration_line_from_cal, upload_calibration
 
 if TYPE_CHECKING:
     from ..twin.board import Simulation
@@ -204,7 +204,7 @@ class BoardSource(Source):
             calibrated = keys.get("cal") == "eeprom"
             if setup.calibration is not None:
                 try:
-                    self.calibration = Calibration.from_upload_line(calibration_line_from_cal(setup.calibration.fields))
+                    self.calibration = calibration_from_cal_line(setup.calibration)
                 except CalibrationError:
                     self.calibration = Calibration()
             has_mag = setup.capability.magnetometer != "none"
@@ -284,22 +284,25 @@ class BoardSource(Source):
             self._emit(messages.upload("failed", 0.0, f"no calibration to upload yet: {problem}"))
             return
         merged = self.calibration.merged(fitted)
-        line = merged.upload_line()
-        self._emit(messages.upload("sending", 0.0, f"sending {len(line)} characters in acknowledged pieces"))
+        size = len(merged.upload_line())
+        self._emit(messages.upload("sending", 0.0, f"sending {size} characters in acknowledged pieces"))
         try:
             result = upload_calibration(
                 port,
-                line,
+                merged,
                 on_line=lambda item: self._lines([item]),
                 progress=lambda fraction: self._emit(messages.upload("sending", fraction, "sending")),
             )
-        except (UploadError, CalibrationError, ValueError) as error:
+        except (UploadError, CalibrationError) as error:
             self._emit(messages.upload("failed", 0.0, str(error)))
+            return
+        if not result.verified:
+            self._emit(messages.upload("failed", 0.0, result.report()))
             return
         self.calibration = merged
         if self.field is not None and merged.hard_iron is not None and merged.soft_iron is not None:
             self.field.set_calibration(merged.hard_iron, merged.soft_iron)
-        self._emit(messages.upload("done", 1.0, result.text))
+        self._emit(messages.upload("done", 1.0, result.report()))
 
 
 def _leave(port: Port) -> None:
