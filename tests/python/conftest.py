@@ -35,6 +35,17 @@ def test_data() -> Path:
     return TEST_DATA
 
 
+@pytest.fixture(scope="session")
+def firmware_built() -> None:
+    """The firmware-in-the-loop tests' precondition: the firmware ELF (make firmware)
+    and the simulated board (make sim) are built; a missing one fails with the command
+    that builds it. A module asks for it with
+    `pytestmark = pytest.mark.usefixtures("firmware_built")`."""
+    from firmware_sim import require_built
+
+    require_built()
+
+
 def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
     """The firmware tests' note when they ran a build that does not fit the Uno."""
     from firmware_sim import OVERSIZE_NOTES

@@ -5,7 +5,13 @@ checked against the protocol (docs/protocol.md) as they come."""
 from __future__ import annotations
 
 import functools
-from collections.abc import Iterable
+import os
+import signal
+import subprocess
+import sys
+import warnings
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -44,6 +50,41 @@ def flash_size() -> int | None:
 
 #: What the run must tell at its end (conftest.py prints it in the summary).
 OVERSIZE_NOTES: list[str] = []
+
+
+@contextmanager
+def oversize_allowed() -> Iterator[None]:
+    """Runs the firmware build even when it is over the Uno's flash: the host tools'
+    warning about it (bridge.flash_size_warned) is silenced here, and the run's summary
+    says it once instead (flash_size)."""
+    flash_size()
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+        yield
+
+
+@contextmanager
+def laban_process(
+    arguments: list[str], folder: Path, env: dict[str, str] | None = None
+) -> Iterator[subprocess.Popen[bytes]]:
+    """`laban ARGUMENTS` in a process of its own session, its stderr in
+    folder/stderr.txt; killed (SIGKILL, with its children) if still running at the end."""
+    command = [sys.executable, "-c", "from laban.cli import main; main()", *arguments]
+    with (folder / "stderr.txt").open("wb") as errors:
+        process = subprocess.Popen(
+            command, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=errors, start_new_session=True
+        )
+        try:
+            yield process
+        finally:
+            kill(process)
+
+
+def kill(process: subprocess.Popen[bytes]) -> None:
+    """SIGKILL to a process started by laban_process and its children, as a crash would."""
+    if process.poll() is None:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
 
 
 def board(setup: str = "gy521+gy271", **options: object) -> SimBoard:

@@ -11,27 +11,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.io
-from click.testing import CliRunner, Result
 
+from cli_runs import one_line_error, run
 from laban import twin
 from laban.calibration import Calibration, CalibrationError
-from laban.cli import main
 from laban.importers import FUSION_COLUMNS, import_broad, import_fusion_csv
 from laban.kalman import kalman2
 from laban.logfile import Log, LogError, LogWarning, read_log, write_log
 from laban.replay import run_estimator
-
-
-def run(*args: str) -> Result:
-    return CliRunner().invoke(main, list(args))
-
-
-def error_line(result: Result) -> str:
-    assert result.exit_code in (1, 2), result.output
-    assert "Traceback" not in result.output
-    lines = [line for line in result.output.splitlines() if line.startswith("Error:")]
-    assert len(lines) == 1, result.output
-    return lines[0]
 
 
 @pytest.fixture(scope="module")
@@ -74,7 +61,7 @@ def test_non_finite_and_absurd_cells_are_refused_by_line_and_column(tour: Path, 
     assert message.startswith(f"{bad}:{line}: column {column}"), message
     assert reason in message and ("fix or delete" in message or "leave the cell empty" in message)
     # and every command says so in one line (replay used to exit 0 with NaN estimates)
-    assert f":{line}: column {column}" in error_line(run("replay", str(bad), "-o", str(tmp_path / "o.csv")))
+    assert f":{line}: column {column}" in one_line_error(run("replay", str(bad), "-o", str(tmp_path / "o.csv")))
 
 
 def test_an_empty_magnetometer_cell_is_still_no_sample(tour: Path, tmp_path: Path):
@@ -104,9 +91,9 @@ def test_calibrating_twice_is_refused_unless_forced(tour: Path, tmp_path: Path):
     cal = Calibration(gyro_bias=np.array([0.01, 0.0, 0.0])).write(tmp_path / "cal.json")
     once = tmp_path / "once.csv"
     assert run("apply", str(cal), str(tour), "-o", str(once)).exit_code == 0
-    message = error_line(run("apply", str(cal), str(once), "-o", str(tmp_path / "twice.csv")))
+    message = one_line_error(run("apply", str(cal), str(once), "-o", str(tmp_path / "twice.csv")))
     assert "already calibrated (gyro by cal.json)" in message and "--force" in message and "raw log" in message
-    message = error_line(run("replay", str(once), "--cal", str(cal), "-o", str(tmp_path / "r.csv")))
+    message = one_line_error(run("replay", str(once), "--cal", str(cal), "-o", str(tmp_path / "r.csv")))
     assert "already calibrated" in message
     forced = run("apply", str(cal), str(once), "-o", str(tmp_path / "twice.csv"), "--force")
     assert forced.exit_code == 0, forced.output
@@ -132,7 +119,7 @@ def test_degenerate_soft_iron_is_refused_at_read_and_at_apply(tour: Path, tmp_pa
     path.write_text(json.dumps(data))
     with pytest.raises(CalibrationError, match=f"{path}: .*{why}.*recalibrate"):
         Calibration.read(path)
-    message = error_line(run("apply", str(path), str(tour), "-o", str(tmp_path / "out.csv")))
+    message = one_line_error(run("apply", str(path), str(tour), "-o", str(tmp_path / "out.csv")))
     assert str(path) in message and "recalibrate" in message
     assert not (tmp_path / "out.csv").exists()
 
@@ -148,21 +135,21 @@ def test_all_empty_magnetometer_columns_warn_like_missing_ones(tour: Path):
 
 def test_replay_refuses_a_nan_declination_and_a_garbage_date(tour: Path, tmp_path: Path):
     out = str(tmp_path / "o.csv")
-    assert "--declination" in error_line(run("replay", str(tour), "--declination", "nan", "-o", out))
-    message = error_line(run("replay", str(tour), "--date", "garbage", "-o", out))
+    assert "--declination" in one_line_error(run("replay", str(tour), "--declination", "nan", "-o", out))
+    message = one_line_error(run("replay", str(tour), "--date", "garbage", "-o", out))
     assert "--date" in message and "YYYY-MM-DD" in message
     assert not Path(out).exists()
 
 
 def test_evaluate_broad_refuses_cal(tmp_path: Path):
     cal = Calibration(gyro_bias=np.zeros(3)).write(tmp_path / "cal.json")
-    message = error_line(run("evaluate", "--broad", str(tmp_path), "--cal", str(cal)))
+    message = one_line_error(run("evaluate", "--broad", str(tmp_path), "--cal", str(cal)))
     assert "--cal cannot be used with --broad" in message
 
 
 @pytest.mark.parametrize("given", [("--lat", "59"), ("--lon", "10")])
 def test_half_a_place_is_refused(tmp_path: Path, given: tuple[str, str]):
-    message = error_line(
+    message = one_line_error(
         run(
             "simulate", "tour", "--duration", "1", "--rate", "100", "--seed", "1", *given, "-o", str(tmp_path / "t.csv")
         )

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from firmware_sim import board, checked, of_kind, require_built
+from firmware_sim import board, checked, of_kind
 from laban import __version__
 from laban.firmware import SETUPS
 from laban.twin import Simulation, simulate
@@ -27,9 +27,7 @@ EXPECTED: dict[str, tuple[str, tuple[str, str] | None, tuple[str, ...]]] = {
 RETRY_S = 2.3
 
 
-@pytest.fixture(scope="module", autouse=True)
-def built() -> None:
-    require_built()
+pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
 @pytest.fixture(scope="module")

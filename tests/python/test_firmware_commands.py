@@ -12,16 +12,13 @@ import numpy as np
 import pytest
 
 from calibration_lines import random_calibration
-from firmware_sim import board, checked, of_kind, require_built, upload
+from firmware_sim import board, checked, of_kind, upload
 from laban.calibration.calfile import checksum
 from laban.firmware import SimBoard
 from laban.firmware.protocol import command
 from laban.twin import Simulation, simulate
 
-
-@pytest.fixture(scope="module", autouse=True)
-def built() -> None:
-    require_built()
+pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from firmware_sim import board, checked, of_kind, require_built
+from firmware_sim import board, checked, of_kind
 from laban import twin
 from laban.estimators import estimate
 from laban.evaluation.metrics import orientation_errors, rmse
@@ -28,9 +28,7 @@ RAW_S = 8.0
 HMC_DEFAULT_GAIN = 1
 
 
-@pytest.fixture(scope="module", autouse=True)
-def built() -> None:
-    require_built()
+pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from calibration_lines import random_calibration, reference_fingerprint
-from firmware_sim import board, checked, is_hello, of_kind, require_built, upload
+from firmware_sim import board, checked, is_hello, of_kind, upload
 from laban import _core
 from laban.calibration import Calibration
 from laban.firmware import SimBoard
@@ -22,9 +22,7 @@ from laban.twin import Simulation, simulate
 SLOT_SIZE = 159  # _core.CALSTORE_SLOT_SIZE: marker, format, sequence, flags, 38 floats, CRC
 
 
-@pytest.fixture(scope="module", autouse=True)
-def built() -> None:
-    require_built()
+pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
 @pytest.fixture(scope="module")

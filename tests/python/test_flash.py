@@ -9,14 +9,13 @@ from __future__ import annotations
 import os
 import subprocess
 import tty
-import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
 
-from firmware_sim import FIRMWARE, ROOT, require_built
+from firmware_sim import FIRMWARE, ROOT, oversize_allowed, require_built
 from laban import twin
 from laban.cli import main
 from laban.firmware.bridge import SimBridge, flash_size_warned
@@ -94,8 +93,7 @@ def board_port() -> Iterator[SimBridge]:
     """The real firmware in the simulated board, reset whenever a program opens its port (DTR)."""
     require_built()
     sim = twin.simulate("static", 40.0, rate=50.0, seed=1)
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+    with oversize_allowed():
         board = SimBoard(FIRMWARE, "gy521+gy271", simulation=sim, at_end="hold", flash_size=flash_size_warned(FIRMWARE))
     with SimBridge(board, reset_on_open=True) as bridge:
         bridge.start()

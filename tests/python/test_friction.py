@@ -9,17 +9,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from click.testing import CliRunner, Result
+from click.testing import CliRunner
 
+from cli_runs import run
 from laban import twin
 from laban.calibration import CalibrationError, calibrate_accelerometer, calibrate_log
 from laban.calibration.coverage import FACES, sparse_sides
 from laban.cli import main
 from laban.logfile import read_log, write_log
-
-
-def run(*args: str) -> Result:
-    return CliRunner().invoke(main, list(args))
 
 
 def test_the_board_is_its_own_option_apart_from_the_seed():

@@ -10,7 +10,6 @@ already holds a calibration."""
 from __future__ import annotations
 
 import shutil
-import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -19,7 +18,7 @@ import pytest
 from click.testing import CliRunner
 
 from calibration_lines import random_calibration, reference_fingerprint
-from firmware_sim import FIRMWARE, require_built
+from firmware_sim import FIRMWARE, oversize_allowed, require_built
 from laban import board_demo
 from laban.calibration import Calibration, CalibrationError, calibrate_log, place_at
 from laban.calibration.guidance import Guidance
@@ -91,8 +90,7 @@ def test_the_guidance_names_the_sides_not_yet_turned_along_the_field() -> None:
 @pytest.fixture(scope="module")
 def demo(tmp_path_factory: pytest.TempPathFactory) -> board_demo.BoardDemo:
     require_built()
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+    with oversize_allowed():
         return board_demo.run(tmp_path_factory.mktemp("demo"), seed=3, tour_s=20.0, firmware=FIRMWARE)
 
 
@@ -146,19 +144,20 @@ def test_a_damaged_piece_or_a_wrong_checksum_is_refused_and_the_old_calibration_
     damaged = line[:40] + ("1" if line[40] != "1" else "2") + line[41:]  # a digit of a number changed
     body, _ = line.rsplit("*", 1)
     wrong = f"{body}*{(int(line[-2:], 16) ^ 0x01):02X}"
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with open_port("sim", scenario="static", duration=20.0, seed=3, firmware=FIRMWARE, eeprom=eeprom) as port:
-            wait_for_board(port)
-            assert read_calibration(port).crc == old.crc
-            for text in (damaged, wrong):
-                answer, _ = send_upload_line(port, text)
-                assert answer.kind == "ERR" and answer.fields[0] == "cal", answer
-                assert "checksum" in answer.text.lower()
-                kept = read_calibration(port)
-                assert (kept.source, kept.crc) == ("eeprom", old.crc)
-            done = upload_calibration(port, new)
-            assert done.verified and done.stored.crc == reference_fingerprint(line) != old.crc
+    with (
+        oversize_allowed(),
+        open_port("sim", scenario="static", duration=20.0, seed=3, firmware=FIRMWARE, eeprom=eeprom) as port,
+    ):
+        wait_for_board(port)
+        assert read_calibration(port).crc == old.crc
+        for text in (damaged, wrong):
+            answer, _ = send_upload_line(port, text)
+            assert answer.kind == "ERR" and answer.fields[0] == "cal", answer
+            assert "checksum" in answer.text.lower()
+            kept = read_calibration(port)
+            assert (kept.source, kept.crc) == ("eeprom", old.crc)
+        done = upload_calibration(port, new)
+        assert done.verified and done.stored.crc == reference_fingerprint(line) != old.crc
 
 
 def test_a_session_cut_short_is_refused_and_nothing_is_uploaded(tmp_path: Path) -> None:
@@ -167,14 +166,12 @@ def test_a_session_cut_short_is_refused_and_nothing_is_uploaded(tmp_path: Path) 
     require_built()
     log = tmp_path / "short.csv"
     place = place_at(*DEFAULT_PLACE)
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with open_port("sim", scenario="guided", duration=25.0, seed=3, firmware=FIRMWARE) as port:
-            session = InPlaceCalibration(port, log, place, max_seconds=25.0)
-            with pytest.raises(CalibrationError, match="orientations") as refused:
-                session.run()
-            assert session.outcome.upload is None
-            assert read_calibration(port).source == "defaults"
+    with oversize_allowed(), open_port("sim", scenario="guided", duration=25.0, seed=3, firmware=FIRMWARE) as port:
+        session = InPlaceCalibration(port, log, place, max_seconds=25.0)
+        with pytest.raises(CalibrationError, match="orientations") as refused:
+            session.run()
+        assert session.outcome.upload is None
+        assert read_calibration(port).source == "defaults"
     assert session.outcome.steps[-1].stage == "faces"
     assert "hold it still" in str(refused.value)
     assert len(read_log(log)) == session.outcome.recording.rows > 1000

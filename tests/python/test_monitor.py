@@ -6,7 +6,6 @@ truth."""
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -15,7 +14,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from firmware_sim import FIRMWARE, require_built
+from firmware_sim import FIRMWARE, oversize_allowed
 from laban import twin
 from laban.cli import main
 from laban.firmware.monitor import Monitor, MonitorState
@@ -25,24 +24,23 @@ from laban.firmware.recorder import DEFAULT_RATE, Port, open_port
 SECONDS = 5.0
 
 
-@pytest.fixture(scope="module", autouse=True)
-def built() -> None:
-    require_built()
+pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
 @contextmanager
 def _port(mangle: Callable[[bytes], bytes] | None = None, **options: object) -> Iterator[Port]:
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with open_port(
+    with (
+        oversize_allowed(),
+        open_port(
             "sim",
             duration=SECONDS + 2.0,
             seed=4,
             firmware=FIRMWARE,
             mangle=mangle,
             **options,  # type: ignore[arg-type]
-        ) as port:
-            yield port
+        ) as port,
+    ):
+        yield port
 
 
 def _sent(into: list[str]) -> Callable[[bytes], bytes]:

@@ -11,8 +11,9 @@ from pathlib import Path
 import click
 import numpy as np
 import pytest
-from click.testing import CliRunner, Result
+from click.testing import CliRunner
 
+from cli_runs import one_line_error, run
 from laban import twin
 from laban.calibration import Calibration
 from laban.cli import main
@@ -20,20 +21,6 @@ from laban.cli.common import friendly_errors
 from laban.importers import FUSION_COLUMNS
 from laban.logfile import read_log, write_log
 from laban.outputs import OutputError, atomic_write, check_output
-
-
-def run(*args: str) -> Result:
-    return CliRunner().invoke(main, list(args))
-
-
-def one_line_error(result: Result) -> str:
-    """The message of a refused command: exit 1 (2 for a bad option), one line, no traceback."""
-    assert result.exit_code in (1, 2), result.output
-    assert result.exception is None or isinstance(result.exception, SystemExit), result.exc_info
-    lines = [line for line in result.output.splitlines() if line.startswith("Error:")]
-    assert len(lines) == 1, result.output
-    assert "Traceback" not in result.output
-    return lines[0]
 
 
 @pytest.fixture(scope="module")

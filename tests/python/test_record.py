@@ -7,19 +7,15 @@ clear errors for a missing port, a busy one and a silent one."""
 from __future__ import annotations
 
 import os
-import signal
-import subprocess
-import sys
 import time
 import tty
-import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from firmware_sim import FIRMWARE, ROOT, require_built
+from firmware_sim import FIRMWARE, kill, laban_process, oversize_allowed
 from laban import mpu6050, twin
 from laban.cli import main
 from laban.firmware.recorder import DEFAULT_RATE, Port, RecordError, RecordSummary, open_port, record
@@ -28,15 +24,12 @@ from laban.logfile import read_log
 SECONDS = 3.0
 
 
-@pytest.fixture(scope="module", autouse=True)
-def built() -> None:
-    require_built()
+pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
 def _quiet(function, *args, **kwargs):  # type: ignore[no-untyped-def]
     """Runs with the oversize-firmware warning (the harness's note) allowed."""
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+    with oversize_allowed():
         return function(*args, **kwargs)
 
 
@@ -107,14 +100,9 @@ def test_corrupt_lines_are_counted_and_not_written(tmp_path: Path) -> None:
 
 def test_a_killed_recording_keeps_every_row_so_far(tmp_path: Path) -> None:
     path = tmp_path / "killed.csv"
-    command = [sys.executable, "-c", "from laban.cli import main; main()"]
-    command += ["record", "--port", "sim", "--duration", "60", "-o", str(path)]
+    arguments = ["record", "--port", "sim", "--duration", "60", "-o", str(path)]
     environment = {**os.environ, "LABAN_FIRMWARE": str(FIRMWARE)}
-    errors = (tmp_path / "stderr.txt").open("wb")
-    process = subprocess.Popen(
-        command, cwd=ROOT, env=environment, stdout=subprocess.DEVNULL, stderr=errors, start_new_session=True
-    )
-    try:
+    with laban_process(arguments, tmp_path, environment) as process:
         deadline = time.monotonic() + 30.0
         rows = 0
         while rows < 150 and time.monotonic() < deadline and process.poll() is None:
@@ -122,13 +110,7 @@ def test_a_killed_recording_keeps_every_row_so_far(tmp_path: Path) -> None:
             rows = path.read_bytes().count(b"\n") - 30 if path.exists() else 0
         assert process.poll() is None, (tmp_path / "stderr.txt").read_text()
         seen = path.read_bytes().count(b"\n")
-        os.killpg(process.pid, signal.SIGKILL)
-        process.wait()
-    finally:
-        if process.poll() is None:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
-        errors.close()
+        kill(process)
     log = read_log(path)  # no LogWarning (an error here): each batch of rows is one write(), never cut
     assert path.read_bytes().count(b"\n") >= seen
     header = path.read_bytes().split(b"\nt,", 1)[0].count(b"\n") + 1

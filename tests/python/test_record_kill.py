@@ -10,27 +10,20 @@ each and in order, and read cleanly."""
 
 from __future__ import annotations
 
-import os
 import signal
-import subprocess
-import sys
 import time
-import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from firmware_sim import FIRMWARE, ROOT, require_built
+from firmware_sim import FIRMWARE, kill, laban_process, oversize_allowed
 from laban import twin
 from laban.firmware.bridge import SimBridge, flash_size_warned
 from laban.firmware.sim import SimBoard
 from laban.logfile import read_log
 
-
-@pytest.fixture(scope="module", autouse=True)
-def built() -> None:
-    require_built()
+pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
 def _rows(path: Path) -> list[int]:
@@ -56,17 +49,13 @@ def test_sigkill_loses_no_line_received(tmp_path: Path) -> None:
         return line
 
     sim = twin.simulate("tour", 40.0, rate=50.0, seed=6)
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+    with oversize_allowed():
         board = SimBoard(FIRMWARE, "gy521+gy271", simulation=sim, at_end="hold", flash_size=flash_size_warned(FIRMWARE))
     path = tmp_path / "killed.csv"
     with SimBridge(board, mangle=keep, reset_on_open=True) as bridge:
         bridge.start()
-        command = [sys.executable, "-c", "from laban.cli import main; main()"]
-        command += ["record", "--port", bridge.path, "--duration", "60", "-o", str(path)]
-        errors = (tmp_path / "stderr.txt").open("wb")
-        process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=errors, start_new_session=True)
-        try:
+        arguments = ["record", "--port", bridge.path, "--duration", "60", "-o", str(path)]
+        with laban_process(arguments, tmp_path) as process:
             deadline = time.monotonic() + 30.0
             while len(_rows(path)) < 100 and time.monotonic() < deadline and process.poll() is None:
                 time.sleep(0.1)
@@ -77,13 +66,7 @@ def test_sigkill_loses_no_line_received(tmp_path: Path) -> None:
                 time.monotonic() < deadline and process.poll() is None
             ):
                 time.sleep(0.05)
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
-        finally:
-            if process.poll() is None:
-                os.killpg(process.pid, signal.SIGKILL)
-                process.wait()
-            errors.close()
+            kill(process)
     assert process.returncode == -signal.SIGKILL
     log = read_log(path)  # no warning: no row was cut
     sample = log.extra["sample"].astype(np.int64).tolist()

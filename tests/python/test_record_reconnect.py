@@ -8,22 +8,19 @@ pulled is a row, none twice, and the gap is counted and told."""
 from __future__ import annotations
 
 import threading
-import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from firmware_sim import FIRMWARE, require_built
+from firmware_sim import FIRMWARE, oversize_allowed
 from laban.firmware.recorder import DEFAULT_RATE, Port, RecordSummary, open_port, record
 from laban.logfile import read_log
 
 SECONDS = 3.0
 
 
-@pytest.fixture(scope="module", autouse=True)
-def built() -> None:
-    require_built()
+pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
 def _run(path: Path, replug_after: float | None, reconnect: float = 10.0) -> tuple[RecordSummary, list[int], list[int]]:
@@ -54,8 +51,7 @@ def _run(path: Path, replug_after: float | None, reconnect: float = 10.0) -> tup
             return record(port, path, SECONDS, progress=progress, reconnect=reconnect, say=told.append)
 
     port: Port
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+    with oversize_allowed():
         summary = go()
     assert told == summary.events
     return summary, before, after

@@ -10,7 +10,6 @@ import asyncio
 import json
 import socket
 import time
-import warnings
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -22,7 +21,7 @@ from click.testing import CliRunner
 from scipy.spatial.transform import Rotation
 
 from calibration_lines import random_calibration
-from firmware_sim import FIRMWARE, require_built
+from firmware_sim import FIRMWARE, oversize_allowed
 from laban import twin
 from laban.calibration.calfile import Calibration
 from laban.cli import main
@@ -239,26 +238,19 @@ def test_the_page_and_its_bundle_are_in_the_installed_package() -> None:
 # --- the upload ----------------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def built() -> None:
-    require_built()
-
-
-def test_an_upload_is_stored_and_read_back_by_the_firmware(built: None) -> None:
+def test_an_upload_is_stored_and_read_back_by_the_firmware(firmware_built: None) -> None:
     calibration = random_calibration(np.random.default_rng(8))
     refused = replace(calibration, soft_iron=np.zeros((3, 3)))
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with open_port("sim", duration=20.0, firmware=FIRMWARE) as port:
-            start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
-            others: list[str] = []
-            steps: list[float] = []
-            result = upload_calibration(
-                port, calibration, on_line=lambda got: others.append(got.kind), progress=steps.append
-            )
-            # One the firmware's parser would refuse is refused here, by the same C parser, before a byte goes.
-            with pytest.raises(UploadError, match="would refuse"):
-                upload_calibration(port, refused)
+    with oversize_allowed(), open_port("sim", duration=20.0, firmware=FIRMWARE) as port:
+        start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
+        others: list[str] = []
+        steps: list[float] = []
+        result = upload_calibration(
+            port, calibration, on_line=lambda got: others.append(got.kind), progress=steps.append
+        )
+        # One the firmware's parser would refuse is refused here, by the same C parser, before a byte goes.
+        with pytest.raises(UploadError, match="would refuse"):
+            upload_calibration(port, refused)
     assert result.verified and result.stored.crc == calibration.fingerprint()
     assert f"crc={calibration.fingerprint():04X}" in result.report() and "read back" in result.report()
     assert "RAW" in others, "the board kept streaming during the upload, and the lines were handed on"
@@ -266,27 +258,25 @@ def test_an_upload_is_stored_and_read_back_by_the_firmware(built: None) -> None:
 
 
 def test_the_pages_upload_button_stores_the_spheres_fit_on_the_board(
-    built: None, tumble: tuple[twin.Simulation, Any]
+    firmware_built: None, tumble: tuple[twin.Simulation, Any]
 ) -> None:
     calibration_sim, errors = tumble
     assert calibration_sim.log.mag is not None
     source = BoardSource("sim", duration=20.0, firmware=FIRMWARE)
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with ViewServer(source, port=0) as server:
-            url = server.url.replace("http", "ws") + "ws"
-            first = asyncio.run(_collect(url, 4.0))
-            assert first and first[0]["type"] == "hello" and first[0]["calibrated"] is False
-            assert source.sphere is not None
-            # The readings of a tumble (the twin's), as if the board had been turned: a
-            # session stopped (the board's own readings no longer go in) with its fit.
-            tumbled = SphereSession(source.sphere.field_ut, source.sphere.inclination_deg)
-            tumbled.start()
-            tumbled.add(calibration_sim.log.mag, calibration_sim.log.acc)
-            tumbled.stop()
-            tumbled.refit()
-            source.sphere = tumbled
-            got = asyncio.run(_collect(url, 8.0, [{"type": "upload"}]))
+    with oversize_allowed(), ViewServer(source, port=0) as server:
+        url = server.url.replace("http", "ws") + "ws"
+        first = asyncio.run(_collect(url, 4.0))
+        assert first and first[0]["type"] == "hello" and first[0]["calibrated"] is False
+        assert source.sphere is not None
+        # The readings of a tumble (the twin's), as if the board had been turned: a
+        # session stopped (the board's own readings no longer go in) with its fit.
+        tumbled = SphereSession(source.sphere.field_ut, source.sphere.inclination_deg)
+        tumbled.start()
+        tumbled.add(calibration_sim.log.mag, calibration_sim.log.acc)
+        tumbled.stop()
+        tumbled.refit()
+        source.sphere = tumbled
+        got = asyncio.run(_collect(url, 8.0, [{"type": "upload"}]))
     uploads = [m for m in got if m["type"] == "upload"]
     assert uploads[-1]["state"] == "done", uploads
     assert source.calibration.hard_iron is not None

@@ -7,7 +7,6 @@ to the shown estimate; a screenshot is kept in build/test-artifacts/view.png."""
 from __future__ import annotations
 
 import time
-import warnings
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -19,7 +18,7 @@ from scipy.spatial.transform import Rotation
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
 
-from firmware_sim import FIRMWARE, ROOT, require_built
+from firmware_sim import FIRMWARE, ROOT, oversize_allowed
 from laban import twin
 from laban.firmware.recorder import DEFAULT_RATE
 from laban.view import ViewServer
@@ -37,9 +36,7 @@ HEADING_RMS_DEG = 1.0
 HEADING_MAX_DEG = 3.0
 
 
-@pytest.fixture(scope="module", autouse=True)
-def built() -> None:
-    require_built()
+pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
 def heading_of(quaternions: Any) -> Any:
@@ -103,23 +100,21 @@ def test_the_page_shows_the_boards_heading_following_the_twins_truth(chromium: w
     declination = float(str(sim.log.meta["declination_deg"]))  # the board's heading is magnetic (no $LBDECL)
     source = BoardSource("sim", simulation=sim, firmware=FIRMWARE)
     shown: list[tuple[int, float, Any]] = []
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with ViewServer(source, port=0) as server:
-            chromium.get(server.url)
-            deadline = time.monotonic() + 90.0  # a guard against a hang (about 20 s on an idle machine)
-            while not shown or shown[-1][0] < shown[0][0] + WATCH_S * DEFAULT_RATE:
-                assert time.monotonic() < deadline, f"the page showed {len(shown)} headings in 90 s: {source.error}"
-                state = chromium.execute_script(READ)
-                if state["sample"] and state["text"].endswith("°"):
-                    sample, heading = int(state["sample"]), float(state["text"].rstrip("°"))
-                    if sample / DEFAULT_RATE >= SETTLE_S and (not shown or sample != shown[-1][0]):
-                        shown.append((sample, heading, state["model"]))
-                time.sleep(0.2)
-            ARTIFACTS.mkdir(parents=True, exist_ok=True)
-            chromium.save_screenshot(str(ARTIFACTS / "view.png"))
-            resources = chromium.execute_script("return performance.getEntriesByType('resource').map(e => e.name)")
-            offset = source.opened.truth.offset if source.opened is not None else None  # type: ignore[union-attr]
+    with oversize_allowed(), ViewServer(source, port=0) as server:
+        chromium.get(server.url)
+        deadline = time.monotonic() + 90.0  # a guard against a hang (about 20 s on an idle machine)
+        while not shown or shown[-1][0] < shown[0][0] + WATCH_S * DEFAULT_RATE:
+            assert time.monotonic() < deadline, f"the page showed {len(shown)} headings in 90 s: {source.error}"
+            state = chromium.execute_script(READ)
+            if state["sample"] and state["text"].endswith("°"):
+                sample, heading = int(state["sample"]), float(state["text"].rstrip("°"))
+                if sample / DEFAULT_RATE >= SETTLE_S and (not shown or sample != shown[-1][0]):
+                    shown.append((sample, heading, state["model"]))
+            time.sleep(0.2)
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+        chromium.save_screenshot(str(ARTIFACTS / "view.png"))
+        resources = chromium.execute_script("return performance.getEntriesByType('resource').map(e => e.name)")
+        offset = source.opened.truth.offset if source.opened is not None else None  # type: ignore[union-attr]
     assert state["connected"] and state["frames"] > 10
     assert offset is not None, "the board's samples were never tied to the twin's rows"
     # Offline: the page and everything it loaded came from the view's own server.
