@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from .earth import MICROTESLA_PER_GAUSS, STANDARD_GRAVITY
 from .geometry import enu_to_nwu
-from .logfile import Log, LogError, LogWarning, check_log, read_input
+from .logfile import Log, LogError, LogWarning, check_log, increasing, read_input
 
 FloatArray = NDArray[np.float64]
 
@@ -160,8 +160,7 @@ def import_fusion_csv(path: str | Path) -> Log:
 def _increasing(t: FloatArray, source: Path) -> tuple[FloatArray, NDArray[np.bool_]]:
     """Keeps the samples whose time increases (drops repeated or backwards stamps, with a
     warning that counts them)."""
-    keep = np.ones(len(t), dtype=bool)
-    keep[1:] = t[1:] > np.maximum.accumulate(t)[:-1]
+    keep = increasing(t)
     dropped = int(np.count_nonzero(~keep))
     if dropped:
         first = int(np.flatnonzero(~keep)[0])

@@ -210,6 +210,14 @@ def _first_bad_value(columns: dict[str, NDArray[np.floating]]) -> tuple[int, str
     return first
 
 
+def increasing(t: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """The samples to keep of time stamps `t` (s): each later than every one before it
+    (a repeated or backward stamp dropped, as the importers do, with a warning)."""
+    keep = np.ones(len(t), dtype=bool)
+    keep[1:] = t[1:] > np.maximum.accumulate(t)[:-1]
+    return keep
+
+
 def check_log(log: Log, where: str) -> None:
     """Refuses a log with a value the reader would refuse (see the module docstring).
 

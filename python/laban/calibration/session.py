@@ -3,6 +3,7 @@ sensors asked for, and a report a person reads."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -34,7 +35,7 @@ class Place:
 
 
 def resolve_place(
-    log: Log,
+    log: Log | Mapping[str, object],
     latitude: float | None = None,
     longitude: float | None = None,
     altitude_km: float | None = None,
@@ -42,8 +43,9 @@ def resolve_place(
     field_ut: float | None = None,
 ) -> Place:
     """The field strength and gravity for a calibration: --field-ut, else the WMM at the
-    place and date given, else at those in the log's metadata."""
-    meta = log.meta
+    place and date given, else at those in the log's metadata (`log`: a log or its
+    meta, e.g. the twin's)."""
+    meta = log.meta if isinstance(log, Log) else log
     if (latitude is None) != (longitude is None):
         raise CalibrationError("give both --lat and --lon (or neither)")
     lat = latitude if latitude is not None else meta.get("latitude_deg")

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from ..logfile import LogError, LogWarning
+from ..logfile import LogError, LogWarning, increasing
 
 FloatArray = NDArray[np.float64]
 
@@ -101,8 +101,7 @@ def read_sensor_file(path: Path, columns: int, layout: str) -> SensorFile:
         row = int(np.flatnonzero(~finite)[0])
         raise LogError(f"{path}:{numbers[row]}: a value is not finite ({lines[row].strip()!r})")
     t = table[:, 0]
-    keep = np.ones(len(t), dtype=bool)
-    keep[1:] = t[1:] > np.maximum.accumulate(t)[:-1]
+    keep = increasing(t)
     dropped = int(np.count_nonzero(~keep))
     if dropped:
         first = int(np.flatnonzero(~keep)[0])

@@ -27,7 +27,7 @@ from ..firmware.record import raw_to_log
 from ..firmware.recorder import DEFAULT_OUT, DEFAULT_RATE, Port, RecordError, open_port, start_raw_mode
 from ..firmware.upload import UploadError, calibration_from_cal_line, upload_calibration
 from ..geometry import euler_from_quaternion
-from ..logfile import Log, read_log
+from ..logfile import read_log
 from . import messages
 from .disturbance import Expected, FieldCheck
 from .messages import Message
@@ -44,19 +44,6 @@ ATTITUDE_HZ = 25.0
 #: Wall seconds between field checks and between calibration refits.
 FIELD_PERIOD = 0.5
 FIT_PERIOD = 1.5
-
-
-def place_of(
-    meta: dict[str, object],
-    latitude: float | None = None,
-    longitude: float | None = None,
-    altitude_km: float | None = None,
-    date: str | None = None,
-) -> Place:
-    """The Earth's field where the data is: the place given, else the one in `meta`
-    (a log's or the twin's), else unknown."""
-    carrier = Log(t=np.zeros(1), gyr=np.zeros((1, 3)), acc=np.zeros((1, 3)), meta=meta)
-    return resolve_place(carrier, latitude, longitude, altitude_km, date)
 
 
 def _expected(place: Place) -> Expected:
@@ -197,7 +184,7 @@ class BoardSource(Source):
             setup = start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
             self.capability = setup.capability
             meta = self.simulation.log.meta if self.simulation is not None else {}
-            place = place_of(meta, **self.place_options)
+            place = resolve_place(meta, **self.place_options)
             keys = setup.capability.keys
             field_ut = place.field_ut or (float(keys["field"]) if float(keys.get("field", "0") or 0) > 0 else None)
             place = Place(field_ut, place.inclination_deg, place.declination_deg, place.gravity_ms2, place.description)
@@ -331,7 +318,7 @@ class LogSource(Source):
             dt = np.diff(log.t, prepend=log.t[0] - 1.0 / log.rate_hz)
             self.euler = estimate(log.gyr, log.acc, log.mag, dt).euler
         self.truth = euler_from_quaternion(log.truth) if log.truth is not None else None
-        self.place = place_of(log.meta, **(place or {}))
+        self.place = resolve_place(log, **(place or {}))
         self.field = FieldCheck(_expected(self.place)) if log.mag is not None else None
         if log.mag is not None:
             self.sphere = SphereSession(self.place.field_ut, self.place.inclination_deg, self.place.gravity_ms2)
@@ -368,4 +355,4 @@ class LogSource(Source):
             self._emit(messages.end(f"the replay of {self.name} has ended ({log.t[-1] - log.t[0]:.1f} s)"))
 
 
-__all__ = ["BoardSource", "LogSource", "Source", "place_of"]
+__all__ = ["BoardSource", "LogSource", "Source"]
