@@ -7,33 +7,22 @@ from pathlib import Path
 
 import click
 
-from ..firmware.sim import SETUPS
-from ..twin.scenarios import SCENARIOS
+from . import board_options as board
 from .common import friendly_errors, main
 
 
 @main.command()
-@click.option(
-    "--port", required=True, help="Serial port (/dev/ttyUSB0, /dev/ttyACM0, COM3), or sim: the simulated board."
-)
+@click.option("--port", required=True, help=board.PORT_HELP)
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path), help="Log file.")
 @click.option("--duration", default=30.0, show_default=True, type=click.FloatRange(min=0.1), help="Seconds of samples.")
-@click.option("--baud", default=115200, show_default=True, type=int, help="The port's baud rate.")
-@click.option("--rate", default=50.0, show_default=True, type=float, help="Fusion rate asked of the board, Hz.")
-@click.option("--out", "out_rate", default=25.0, show_default=True, type=float, help="ATT line rate, Hz.")
-@click.option("--setup", default="gy521+gy271", show_default=True, type=click.Choice(SETUPS), help="sim: the sensors.")
-@click.option(
-    "--scenario", default="tour", show_default=True, type=click.Choice(list(SCENARIOS)), help="sim: the motion."
-)
-@click.option("--seed", default=1, show_default=True, type=int, help="sim: the twin's seed.")
-@click.option(
-    "--reconnect",
-    default=30.0,
-    show_default=True,
-    type=click.FloatRange(min=0),
-    help="Seconds to wait for a port that went away (a cable pulled) to come back; 0: stop there.",
-)
-@click.option("--firmware", type=click.Path(dir_okay=False, exists=True, path_type=Path), help="sim: the ELF.")
+@board.baud
+@board.rate
+@board.out
+@board.setup
+@board.scenario
+@board.seed
+@board.reconnect
+@board.firmware
 @friendly_errors
 def record(
     port: str,

@@ -12,7 +12,7 @@ from typing import Any, TypeVar
 
 import click
 
-from ..firmware.sim import SETUPS
+from . import board_options as board
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -44,10 +44,10 @@ board_options = [
         type=click.FloatRange(min=1.0, max=100.0),
         help="--port: the local field strength, µT (instead of the WMM at --lat/--lon).",
     ),
-    click.option("--setup", default="gy521+gy271", show_default=True, type=click.Choice(SETUPS), help="sim: sensors."),
+    board.setup,
     click.option("--seed", default=1, show_default=True, type=int, help="sim: the twin's seed (its board's errors)."),
     click.option("--eeprom", type=click.Path(dir_okay=False, path_type=Path), help="sim: the board's EEPROM file."),
-    click.option("--firmware", type=click.Path(dir_okay=False, exists=True, path_type=Path), help="sim: the ELF."),
+    board.firmware,
 ]
 
 

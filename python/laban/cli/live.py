@@ -10,8 +10,7 @@ from typing import TYPE_CHECKING
 
 import click
 
-from ..firmware.sim import SETUPS
-from ..twin.scenarios import SCENARIOS
+from . import board_options as board
 from .common import friendly_errors, main
 
 if TYPE_CHECKING:
@@ -22,31 +21,21 @@ SIM_SECONDS = 60.0
 
 
 @main.command()
-@click.option(
-    "--port", required=True, help="Serial port (/dev/ttyUSB0, /dev/ttyACM0, COM3), or sim: the simulated board."
-)
-@click.option("--baud", default=115200, show_default=True, type=int, help="The port's baud rate.")
-@click.option("--rate", default=50.0, show_default=True, type=float, help="Fusion rate asked of the board, Hz.")
-@click.option("--out", "out_rate", default=25.0, show_default=True, type=float, help="ATT line rate, Hz.")
+@click.option("--port", required=True, help=board.PORT_HELP)
+@board.baud
+@board.rate
+@board.out
 @click.option(
     "--duration", type=click.FloatRange(min=0.1), help="Stop after this many seconds of samples and print the figures."
 )
 @click.option(
     "--once", is_flag=True, help="Print the figures once the sample rate is known (two STAT lines), then stop."
 )
-@click.option(
-    "--reconnect",
-    default=30.0,
-    show_default=True,
-    type=click.FloatRange(min=0),
-    help="Seconds to wait for a port that went away (a cable pulled) to come back; 0: stop there.",
-)
-@click.option("--setup", default="gy521+gy271", show_default=True, type=click.Choice(SETUPS), help="sim: the sensors.")
-@click.option(
-    "--scenario", default="tour", show_default=True, type=click.Choice(list(SCENARIOS)), help="sim: the motion."
-)
-@click.option("--seed", default=1, show_default=True, type=int, help="sim: the twin's seed.")
-@click.option("--firmware", type=click.Path(dir_okay=False, exists=True, path_type=Path), help="sim: the ELF.")
+@board.reconnect
+@board.setup
+@board.scenario
+@board.seed
+@board.firmware
 @friendly_errors
 def monitor(
     port: str,

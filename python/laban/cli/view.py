@@ -7,24 +7,21 @@ from pathlib import Path
 
 import click
 
-from ..firmware.sim import SETUPS
-from ..twin.scenarios import SCENARIOS
+from . import board_options as board
 from .common import friendly_errors, main, with_place
 
 
 @main.command()
-@click.option("--port", help="Serial port (/dev/ttyUSB0, /dev/ttyACM0, COM3), or sim: the simulated board.")
+@click.option("--port", help=board.PORT_HELP)
 @click.option("--log", "log_path", type=click.Path(dir_okay=False, exists=True, path_type=Path), help="Replay a log.")
-@click.option("--baud", default=115200, show_default=True, type=int, help="The port's baud rate.")
-@click.option("--setup", default="gy521+gy271", show_default=True, type=click.Choice(SETUPS), help="sim: the sensors.")
-@click.option(
-    "--scenario", default="tour", show_default=True, type=click.Choice(list(SCENARIOS)), help="sim: the motion."
-)
-@click.option("--seed", default=1, show_default=True, type=int, help="sim: the twin's seed.")
+@board.baud
+@board.setup
+@board.scenario
+@board.seed
 @click.option(
     "--duration", default=300.0, show_default=True, type=click.FloatRange(min=1), help="sim: seconds of motion."
 )
-@click.option("--firmware", type=click.Path(dir_okay=False, exists=True, path_type=Path), help="sim: the ELF.")
+@board.firmware
 @click.option(
     "--speed", default=1.0, show_default=True, type=click.FloatRange(min=0.1, max=20), help="log: replay speed."
 )
