@@ -15,12 +15,12 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from firmware_sim import FIRMWARE, ROOT, oversize_allowed, require_built
+from firmware_sim import FIRMWARE, ROOT, board, require_built
 from laban import twin
 from laban.cli import main
-from laban.firmware.bridge import SimBridge, flash_size_warned
+from laban.firmware.bridge import SimBridge
 from laban.firmware.flash import FlashError, flash, hex_size, plan_flash, read_back
-from laban.firmware.sim import UNO_FLASH, SimBoard, program_size
+from laban.firmware.sim import UNO_FLASH, program_size
 
 
 def _avr_program(folder: Path, flash_bytes: int) -> Path:
@@ -93,9 +93,8 @@ def board_port() -> Iterator[SimBridge]:
     """The real firmware in the simulated board, reset whenever a program opens its port (DTR)."""
     require_built()
     sim = twin.simulate("static", 40.0, rate=50.0, seed=1)
-    with oversize_allowed():
-        board = SimBoard(FIRMWARE, "gy521+gy271", simulation=sim, at_end="hold", flash_size=flash_size_warned(FIRMWARE))
-    with SimBridge(board, reset_on_open=True) as bridge:
+    simulated = board(simulation=sim, at_end="hold")
+    with SimBridge(simulated, reset_on_open=True) as bridge:
         bridge.start()
         yield bridge
 

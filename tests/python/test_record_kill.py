@@ -17,10 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from firmware_sim import FIRMWARE, kill, laban_process, oversize_allowed
+from firmware_sim import board, kill, laban_process
 from laban import twin
-from laban.firmware.bridge import SimBridge, flash_size_warned
-from laban.firmware.sim import SimBoard
+from laban.firmware.bridge import SimBridge
 from laban.logfile import read_log
 
 pytestmark = pytest.mark.usefixtures("firmware_built")
@@ -49,10 +48,9 @@ def test_sigkill_loses_no_line_received(tmp_path: Path) -> None:
         return line
 
     sim = twin.simulate("tour", 40.0, rate=50.0, seed=6)
-    with oversize_allowed():
-        board = SimBoard(FIRMWARE, "gy521+gy271", simulation=sim, at_end="hold", flash_size=flash_size_warned(FIRMWARE))
+    simulated = board(simulation=sim, at_end="hold")
     path = tmp_path / "killed.csv"
-    with SimBridge(board, mangle=keep, reset_on_open=True) as bridge:
+    with SimBridge(simulated, mangle=keep, reset_on_open=True) as bridge:
         bridge.start()
         arguments = ["record", "--port", bridge.path, "--duration", "60", "-o", str(path)]
         with laban_process(arguments, tmp_path) as process:

@@ -52,9 +52,8 @@ RECONNECT_TIMEOUT = 30.0
 #: throughput table has raw mode at 200 Hz far from sustained.
 DEFAULT_RATE = 50.0
 DEFAULT_OUT = 25.0
-
-if TYPE_CHECKING:
-    from ..twin.board import Simulation
+#: Simulated seconds added to a twin's motion for the board's boot (banner, checks).
+SIM_BOOT_MARGIN_S = 6.0
 
 TruthSource = Callable[[list[RawSample]], NDArray[np.float64]]
 
@@ -123,13 +122,12 @@ def open_port(
     truth: TruthSource | None = None
     path = port
     if port == "sim":
-        from .. import twin
         from .bridge import SimBridge, SimTruth, find_firmware, flash_size_warned
         from .sim import SimBoard
 
         elf = Path(firmware) if firmware is not None else find_firmware()
         if simulation is None:
-            simulation = twin.simulate(scenario, duration + 6.0, rate=rate, seed=seed)
+            simulation = sim_twin(scenario, duration, rate, seed)
         flash = flash_size_warned(elf)
         board = SimBoard(
             elf, setup, simulation=simulation, at_end="hold", flash_size=flash, realtime=realtime, eeprom=eeprom
@@ -159,6 +157,14 @@ def open_port(
     finally:
         if bridge is not None:
             bridge.close()
+
+
+def sim_twin(scenario: str, duration: float, rate: float = DEFAULT_RATE, seed: int = 1) -> Simulation:
+    """The twin that open_port("sim") runs when given none: `scenario` for `duration`
+    seconds and a margin for the board's boot, at `rate` Hz (one burst per sample)."""
+    from .. import twin
+
+    return twin.simulate(scenario, duration + SIM_BOOT_MARGIN_S, rate=rate, seed=seed)
 
 
 def _open_error(port: str, error: serial.SerialException) -> str:

@@ -24,7 +24,7 @@ from ..estimators.batch import estimate
 from ..firmware.connect import BANNER_TIMEOUT
 from ..firmware.protocol import Attitude, Line, ProtocolError, RawSample, command
 from ..firmware.record import raw_to_log
-from ..firmware.recorder import DEFAULT_OUT, DEFAULT_RATE, Port, RecordError, open_port, start_raw_mode
+from ..firmware.recorder import DEFAULT_OUT, DEFAULT_RATE, Port, RecordError, open_port, sim_twin, start_raw_mode
 from ..firmware.upload import UploadError, calibration_from_cal_line, upload_calibration
 from ..geometry import euler_from_quaternion
 from ..logfile import read_log
@@ -166,9 +166,7 @@ class BoardSource(Source):
         self.firmware = firmware
         self.simulation = simulation
         if port == "sim" and simulation is None:
-            from .. import twin
-
-            self.simulation = twin.simulate(scenario, duration + 6.0, rate=DEFAULT_RATE, seed=seed)
+            self.simulation = sim_twin(scenario, duration, DEFAULT_RATE, seed)
         self.place_options = place or {}
         self.name = "sim" if port == "sim" else port
         self.calibration = Calibration()
