@@ -13,12 +13,14 @@ import warnings
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import pytest
 
 from laban.firmware import Line, SimBoard
 from laban.firmware.protocol import Line as ProtocolLine
 from laban.firmware.protocol import SequenceCheck, parse_line, upload_chunks
+from laban.firmware.recorder import Port, open_port
 from laban.firmware.sim import UNO_FLASH, flash_size_for, program_size
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -61,6 +63,13 @@ def oversize_allowed() -> Iterator[None]:
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*over the Uno's.*")
         yield
+
+
+@contextmanager
+def sim_port(**options: Any) -> Iterator[Port]:
+    """open_port("sim", **options) on the firmware build under test (oversize_allowed)."""
+    with oversize_allowed(), open_port("sim", firmware=FIRMWARE, **options) as port:
+        yield port
 
 
 @contextmanager

@@ -18,13 +18,12 @@ import pytest
 from click.testing import CliRunner
 
 from calibration_lines import random_calibration, reference_fingerprint
-from firmware_sim import FIRMWARE, oversize_allowed, require_built
+from firmware_sim import FIRMWARE, oversize_allowed, require_built, sim_port
 from laban import board_demo
 from laban.calibration import Calibration, CalibrationError, calibrate_log, place_at
 from laban.calibration.guidance import Guidance
 from laban.cli import main
 from laban.firmware.inplace import InPlaceCalibration
-from laban.firmware.recorder import open_port
 from laban.firmware.upload import read_calibration, send_upload_line, upload_calibration, wait_for_board
 from laban.logfile import Log, read_log
 from laban.twin import DEFAULT_PLACE, simulate
@@ -144,10 +143,7 @@ def test_a_damaged_piece_or_a_wrong_checksum_is_refused_and_the_old_calibration_
     damaged = line[:40] + ("1" if line[40] != "1" else "2") + line[41:]  # a digit of a number changed
     body, _ = line.rsplit("*", 1)
     wrong = f"{body}*{(int(line[-2:], 16) ^ 0x01):02X}"
-    with (
-        oversize_allowed(),
-        open_port("sim", scenario="static", duration=20.0, seed=3, firmware=FIRMWARE, eeprom=eeprom) as port,
-    ):
+    with sim_port(scenario="static", duration=20.0, seed=3, eeprom=eeprom) as port:
         wait_for_board(port)
         assert read_calibration(port).crc == old.crc
         for text in (damaged, wrong):
@@ -166,7 +162,7 @@ def test_a_session_cut_short_is_refused_and_nothing_is_uploaded(tmp_path: Path) 
     require_built()
     log = tmp_path / "short.csv"
     place = place_at(*DEFAULT_PLACE)
-    with oversize_allowed(), open_port("sim", scenario="guided", duration=25.0, seed=3, firmware=FIRMWARE) as port:
+    with sim_port(scenario="guided", duration=25.0, seed=3) as port:
         session = InPlaceCalibration(port, log, place, max_seconds=25.0)
         with pytest.raises(CalibrationError, match="orientations") as refused:
             session.run()

@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from firmware_sim import FIRMWARE, oversize_allowed
+from firmware_sim import FIRMWARE, sim_port
 from laban import twin
 from laban.cli import main
 from laban.firmware.monitor import Monitor, MonitorState
 from laban.firmware.protocol import Attitude, ProtocolError, parse_line
-from laban.firmware.recorder import DEFAULT_RATE, Port, open_port
+from laban.firmware.recorder import DEFAULT_RATE, Port
 
 SECONDS = 5.0
 
@@ -29,17 +29,7 @@ pytestmark = pytest.mark.usefixtures("firmware_built")
 
 @contextmanager
 def _port(mangle: Callable[[bytes], bytes] | None = None, **options: object) -> Iterator[Port]:
-    with (
-        oversize_allowed(),
-        open_port(
-            "sim",
-            duration=SECONDS + 2.0,
-            seed=4,
-            firmware=FIRMWARE,
-            mangle=mangle,
-            **options,  # type: ignore[arg-type]
-        ) as port,
-    ):
+    with sim_port(duration=SECONDS + 2.0, seed=4, mangle=mangle, **options) as port:
         yield port
 
 

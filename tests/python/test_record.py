@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from firmware_sim import FIRMWARE, kill, laban_process, oversize_allowed
+from firmware_sim import FIRMWARE, kill, laban_process, sim_port
 from laban import mpu6050, twin
 from laban.cli import main
 from laban.firmware.recorder import DEFAULT_RATE, Port, RecordError, RecordSummary, open_port, record
@@ -27,18 +27,9 @@ SECONDS = 3.0
 pytestmark = pytest.mark.usefixtures("firmware_built")
 
 
-def _quiet(function, *args, **kwargs):  # type: ignore[no-untyped-def]
-    """Runs with the oversize-firmware warning (the harness's note) allowed."""
-    with oversize_allowed():
-        return function(*args, **kwargs)
-
-
-def _record(path: Path, **options: object):  # type: ignore[no-untyped-def]
-    def go():  # type: ignore[no-untyped-def]
-        with open_port("sim", duration=SECONDS, seed=3, firmware=FIRMWARE, **options) as port:  # type: ignore[arg-type]
-            return record(port, path, SECONDS)
-
-    return _quiet(go)
+def _record(path: Path, **options: object) -> RecordSummary:
+    with sim_port(duration=SECONDS, seed=3, **options) as port:
+        return record(port, path, SECONDS)
 
 
 def test_a_sim_recording_holds_the_twins_counts_and_truth(tmp_path: Path) -> None:
@@ -129,13 +120,9 @@ def test_a_board_reset_is_taken_up_and_the_recording_goes_on(tmp_path: Path) -> 
             port.bridge.reset()
         rows = summary.rows
 
-    def go() -> RecordSummary:
-        nonlocal port
-        with open_port("sim", duration=SECONDS, seed=3, firmware=FIRMWARE) as port:
-            return record(port, path, SECONDS, progress=progress)
-
     port: Port
-    summary = _quiet(go)
+    with sim_port(duration=SECONDS, seed=3) as port:
+        summary = record(port, path, SECONDS, progress=progress)
     assert summary.error is None and summary.resets == 1 and summary.reconnects == 0
     assert any("the board reset (external)" in event for event in summary.events)
     log = read_log(path)

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from firmware_sim import FIRMWARE, oversize_allowed
-from laban.firmware.recorder import DEFAULT_RATE, Port, RecordSummary, open_port, record
+from firmware_sim import sim_port
+from laban.firmware.recorder import DEFAULT_RATE, Port, RecordSummary, record
 from laban.logfile import read_log
 
 SECONDS = 3.0
@@ -45,14 +45,9 @@ def _run(path: Path, replug_after: float | None, reconnect: float = 10.0) -> tup
             if replug_after is not None:
                 threading.Timer(replug_after, port.bridge.replug).start()
 
-    def go() -> RecordSummary:
-        nonlocal port
-        with open_port("sim", duration=SECONDS + 4.0, seed=3, firmware=FIRMWARE, mangle=sent) as port:
-            return record(port, path, SECONDS, progress=progress, reconnect=reconnect, say=told.append)
-
     port: Port
-    with oversize_allowed():
-        summary = go()
+    with sim_port(duration=SECONDS + 4.0, seed=3, mangle=sent) as port:
+        summary = record(port, path, SECONDS, progress=progress, reconnect=reconnect, say=told.append)
     assert told == summary.events
     return summary, before, after
 

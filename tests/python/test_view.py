@@ -21,11 +21,11 @@ from click.testing import CliRunner
 from scipy.spatial.transform import Rotation
 
 from calibration_lines import random_calibration
-from firmware_sim import FIRMWARE, oversize_allowed
+from firmware_sim import FIRMWARE, oversize_allowed, sim_port
 from laban import twin
 from laban.calibration.calfile import Calibration
 from laban.cli import main
-from laban.firmware.recorder import BANNER_TIMEOUT, DEFAULT_OUT, DEFAULT_RATE, open_port, start_raw_mode
+from laban.firmware.recorder import BANNER_TIMEOUT, DEFAULT_OUT, DEFAULT_RATE, start_raw_mode
 from laban.firmware.upload import UploadError, upload_calibration
 from laban.logfile import write_log
 from laban.view import ViewServer, messages, static_dir
@@ -241,7 +241,7 @@ def test_the_page_and_its_bundle_are_in_the_installed_package() -> None:
 def test_an_upload_is_stored_and_read_back_by_the_firmware(firmware_built: None) -> None:
     calibration = random_calibration(np.random.default_rng(8))
     refused = replace(calibration, soft_iron=np.zeros((3, 3)))
-    with oversize_allowed(), open_port("sim", duration=20.0, firmware=FIRMWARE) as port:
+    with sim_port(duration=20.0) as port:
         start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
         others: list[str] = []
         steps: list[float] = []
