@@ -9,10 +9,7 @@ already holds a calibration."""
 
 from __future__ import annotations
 
-import binascii
 import shutil
-import struct
-import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -21,28 +18,16 @@ import pytest
 from click.testing import CliRunner
 from scipy.spatial.transform import Rotation
 
-from calibration_lines import random_calibration
-from firmware_sim import FIRMWARE, require_built
-from laban import _core, board_demo
+from calibration_lines import random_calibration, reference_fingerprint
+from firmware_sim import FIRMWARE, oversize_allowed, require_built, sim_port
+from laban import board_demo
 from laban.calibration import Calibration, CalibrationError, calibrate_log, place_at
 from laban.calibration.guidance import Guidance
 from laban.cli import main
 from laban.firmware.inplace import InPlaceCalibration
-from laban.firmware.recorder import open_port
 from laban.firmware.upload import read_calibration, send_upload_line, upload_calibration, wait_for_board
 from laban.logfile import Log, read_log
 from laban.twin import DEFAULT_PLACE, simulate
-
-
-def reference_fingerprint(line: str) -> int:
-    """CRC-16/CCITT-FALSE (binascii) of the flags byte and the 38 float32 the parser reads."""
-    data = _core.parse_calibration_line(line)
-    names = ("gyro_bias", "gyro_matrix", "accel_offset", "accel_matrix", "hard_iron", "soft_iron")
-    floats = [float(x) for name in names for x in np.ravel(np.asarray(data[name], dtype=np.float64))]
-    floats += [float(data[name]) for name in ("declination_deg", "field_ut")]  # type: ignore[arg-type]
-    flags = data["flags"]
-    assert isinstance(flags, int)
-    return binascii.crc_hqx(struct.pack("<B38f", flags, *floats), 0xFFFF)
 
 
 def test_the_hosts_fingerprint_is_the_crc_of_the_parsed_floats() -> None:
@@ -105,8 +90,7 @@ def test_the_guidance_names_the_sides_not_yet_turned_along_the_field() -> None:
 @pytest.fixture(scope="module")
 def demo(tmp_path_factory: pytest.TempPathFactory) -> board_demo.BoardDemo:
     require_built()
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+    with oversize_allowed():
         return board_demo.run(tmp_path_factory.mktemp("demo"), seed=3, tour_s=20.0, firmware=FIRMWARE)
 
 
@@ -160,8 +144,7 @@ def test_record_on_the_board_calibrated_in_place_gives_estimates_that_follow_the
     log_file = tmp_path / "tour.csv"
     arguments = ["record", "--port", "sim", "--setup", "gy87", "--seed", "3", "--eeprom", str(eeprom)]
     arguments += ["--firmware", str(FIRMWARE), "--scenario", "tour", "--duration", "30", "-o", str(log_file)]
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
+    with oversize_allowed():
         result = CliRunner().invoke(main, arguments)
     assert result.exit_code == 0, result.output
     log = read_log(log_file)
@@ -191,19 +174,17 @@ def test_a_damaged_piece_or_a_wrong_checksum_is_refused_and_the_old_calibration_
     damaged = line[:40] + ("1" if line[40] != "1" else "2") + line[41:]  # a digit of a number changed
     body, _ = line.rsplit("*", 1)
     wrong = f"{body}*{(int(line[-2:], 16) ^ 0x01):02X}"
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with open_port("sim", scenario="static", duration=20.0, seed=3, firmware=FIRMWARE, eeprom=eeprom) as port:
-            wait_for_board(port)
-            assert read_calibration(port).crc == old.crc
-            for text in (damaged, wrong):
-                answer, _ = send_upload_line(port, text)
-                assert answer.kind == "ERR" and answer.fields[0] == "cal", answer
-                assert "checksum" in answer.text.lower()
-                kept = read_calibration(port)
-                assert (kept.source, kept.crc) == ("eeprom", old.crc)
-            done = upload_calibration(port, new)
-            assert done.verified and done.stored.crc == reference_fingerprint(line) != old.crc
+    with sim_port(scenario="static", duration=20.0, seed=3, eeprom=eeprom) as port:
+        wait_for_board(port)
+        assert read_calibration(port).crc == old.crc
+        for text in (damaged, wrong):
+            answer, _ = send_upload_line(port, text)
+            assert answer.kind == "ERR" and answer.fields[0] == "cal", answer
+            assert "checksum" in answer.text.lower()
+            kept = read_calibration(port)
+            assert (kept.source, kept.crc) == ("eeprom", old.crc)
+        done = upload_calibration(port, new)
+        assert done.verified and done.stored.crc == reference_fingerprint(line) != old.crc
 
 
 def test_a_session_cut_short_is_refused_and_nothing_is_uploaded(tmp_path: Path) -> None:
@@ -212,14 +193,12 @@ def test_a_session_cut_short_is_refused_and_nothing_is_uploaded(tmp_path: Path) 
     require_built()
     log = tmp_path / "short.csv"
     place = place_at(*DEFAULT_PLACE)
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with open_port("sim", scenario="guided", duration=25.0, seed=3, firmware=FIRMWARE) as port:
-            session = InPlaceCalibration(port, log, place, max_seconds=25.0)
-            with pytest.raises(CalibrationError, match="orientations") as refused:
-                session.run()
-            assert session.outcome.upload is None
-            assert read_calibration(port).source == "defaults"
+    with sim_port(scenario="guided", duration=25.0, seed=3) as port:
+        session = InPlaceCalibration(port, log, place, max_seconds=25.0)
+        with pytest.raises(CalibrationError, match="orientations") as refused:
+            session.run()
+        assert session.outcome.upload is None
+        assert read_calibration(port).source == "defaults"
     assert session.outcome.steps[-1].stage == "faces"
     assert "hold it still" in str(refused.value)
     assert len(read_log(log)) == session.outcome.recording.rows > 1000

@@ -10,7 +10,6 @@ import asyncio
 import json
 import socket
 import time
-import warnings
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -22,18 +21,17 @@ from click.testing import CliRunner
 from scipy.spatial.transform import Rotation
 
 from calibration_lines import random_calibration
-from firmware_sim import FIRMWARE, require_built
+from firmware_sim import FIRMWARE, oversize_allowed, sim_port
 from laban import twin
 from laban.calibration.calfile import Calibration
 from laban.cli import main
-from laban.firmware.connect import BANNER_TIMEOUT
-from laban.firmware.recorder import DEFAULT_OUT, DEFAULT_RATE, open_port, start_raw_mode
+from laban.firmware.recorder import BANNER_TIMEOUT, DEFAULT_OUT, DEFAULT_RATE, start_raw_mode
+from laban.firmware.upload import UploadError, upload_calibration
 from laban.logfile import write_log
 from laban.view import ViewServer, messages, static_dir
 from laban.view.disturbance import Expected, FieldCheck
 from laban.view.sources import BoardSource, LogSource
 from laban.view.sphere import SphereSession
-from laban.view.upload import fingerprint, upload_calibration
 
 
 def scipy_heading(q: Any) -> float:
@@ -240,50 +238,45 @@ def test_the_page_and_its_bundle_are_in_the_installed_package() -> None:
 # --- the upload ----------------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def built() -> None:
-    require_built()
-
-
-def test_an_upload_is_stored_and_read_back_by_the_firmware(built: None) -> None:
-    line = random_calibration(np.random.default_rng(8)).upload_line()
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with open_port("sim", duration=20.0, firmware=FIRMWARE) as port:
-            start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
-            others: list[str] = []
-            steps: list[float] = []
-            result = upload_calibration(port, line, on_line=lambda got: others.append(got.kind), progress=steps.append)
-            # A line the firmware's parser would refuse is refused here, by the same C parser, before a byte goes.
-            with pytest.raises(ValueError, match="format version"):
-                upload_calibration(port, line.replace(",2,", ",9,", 1)[:-3] + "*00")
-    assert result.crc == fingerprint(line)[1] and "read back" in result.text
+def test_an_upload_is_stored_and_read_back_by_the_firmware(firmware_built: None) -> None:
+    calibration = random_calibration(np.random.default_rng(8))
+    refused = replace(calibration, soft_iron=np.zeros((3, 3)))
+    with sim_port(duration=20.0) as port:
+        start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
+        others: list[str] = []
+        steps: list[float] = []
+        result = upload_calibration(
+            port, calibration, on_line=lambda got: others.append(got.kind), progress=steps.append
+        )
+        # One the firmware's parser would refuse is refused here, by the same C parser, before a byte goes.
+        with pytest.raises(UploadError, match="would refuse"):
+            upload_calibration(port, refused)
+    assert result.verified and result.stored.crc == calibration.fingerprint()
+    assert f"crc={calibration.fingerprint():04X}" in result.report() and "read back" in result.report()
     assert "RAW" in others, "the board kept streaming during the upload, and the lines were handed on"
     assert steps == sorted(steps) and steps[-1] == 1.0
 
 
 def test_the_pages_upload_button_stores_the_spheres_fit_on_the_board(
-    built: None, tumble: tuple[twin.Simulation, Any]
+    firmware_built: None, tumble: tuple[twin.Simulation, Any]
 ) -> None:
     calibration_sim, errors = tumble
     assert calibration_sim.log.mag is not None
     source = BoardSource("sim", duration=20.0, firmware=FIRMWARE)
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*over the Uno's.*")
-        with ViewServer(source, port=0) as server:
-            url = server.url.replace("http", "ws") + "ws"
-            first = asyncio.run(_collect(url, 4.0))
-            assert first and first[0]["type"] == "hello" and first[0]["calibrated"] is False
-            assert source.sphere is not None
-            # The readings of a tumble (the twin's), as if the board had been turned: a
-            # session stopped (the board's own readings no longer go in) with its fit.
-            tumbled = SphereSession(source.sphere.field_ut, source.sphere.inclination_deg)
-            tumbled.start()
-            tumbled.add(calibration_sim.log.mag, calibration_sim.log.acc)
-            tumbled.stop()
-            tumbled.refit()
-            source.sphere = tumbled
-            got = asyncio.run(_collect(url, 8.0, [{"type": "upload"}]))
+    with oversize_allowed(), ViewServer(source, port=0) as server:
+        url = server.url.replace("http", "ws") + "ws"
+        first = asyncio.run(_collect(url, 4.0))
+        assert first and first[0]["type"] == "hello" and first[0]["calibrated"] is False
+        assert source.sphere is not None
+        # The readings of a tumble (the twin's), as if the board had been turned: a
+        # session stopped (the board's own readings no longer go in) with its fit.
+        tumbled = SphereSession(source.sphere.field_ut, source.sphere.inclination_deg)
+        tumbled.start()
+        tumbled.add(calibration_sim.log.mag, calibration_sim.log.acc)
+        tumbled.stop()
+        tumbled.refit()
+        source.sphere = tumbled
+        got = asyncio.run(_collect(url, 8.0, [{"type": "upload"}]))
     uploads = [m for m in got if m["type"] == "upload"]
     assert uploads[-1]["state"] == "done", uploads
     assert source.calibration.hard_iron is not None
@@ -291,7 +284,7 @@ def test_the_pages_upload_button_stores_the_spheres_fit_on_the_board(
     fitted = tumbled.calibration()
     assert fitted is not None
     expected = Calibration().merged(fitted)
-    assert f"crc={fingerprint(expected.upload_line())[1]:04X}" in uploads[-1]["text"]
+    assert f"crc={expected.fingerprint():04X}" in uploads[-1]["text"]
 
 
 # --- the command -------------------------------------------------------------------------------

@@ -24,14 +24,14 @@ from ..estimators.batch import estimate
 from ..firmware.connect import BANNER_TIMEOUT
 from ..firmware.protocol import Attitude, Line, ProtocolError, RawSample, command
 from ..firmware.record import raw_to_log
-from ..firmware.recorder import DEFAULT_OUT, DEFAULT_RATE, Port, RecordError, open_port, start_raw_mode
+from ..firmware.recorder import DEFAULT_OUT, DEFAULT_RATE, Port, RecordError, open_port, sim_twin, start_raw_mode
+from ..firmware.upload import UploadError, calibration_from_cal_line, upload_calibration
 from ..geometry import euler_from_quaternion
-from ..logfile import Log, read_log
+from ..logfile import read_log
 from . import messages
 from .disturbance import Expected, FieldCheck
 from .messages import Message
 from .sphere import SphereSession
-from .upload import UploadError, calibration_line_from_cal, upload_calibration
 
 if TYPE_CHECKING:
     from ..twin.board import Simulation
@@ -44,19 +44,6 @@ ATTITUDE_HZ = 25.0
 #: Wall seconds between field checks and between calibration refits.
 FIELD_PERIOD = 0.5
 FIT_PERIOD = 1.5
-
-
-def place_of(
-    meta: dict[str, object],
-    latitude: float | None = None,
-    longitude: float | None = None,
-    altitude_km: float | None = None,
-    date: str | None = None,
-) -> Place:
-    """The Earth's field where the data is: the place given, else the one in `meta`
-    (a log's or the twin's), else unknown."""
-    carrier = Log(t=np.zeros(1), gyr=np.zeros((1, 3)), acc=np.zeros((1, 3)), meta=meta)
-    return resolve_place(carrier, latitude, longitude, altitude_km, date)
 
 
 def _expected(place: Place) -> Expected:
@@ -179,9 +166,7 @@ class BoardSource(Source):
         self.firmware = firmware
         self.simulation = simulation
         if port == "sim" and simulation is None:
-            from .. import twin
-
-            self.simulation = twin.simulate(scenario, duration + 6.0, rate=DEFAULT_RATE, seed=seed)
+            self.simulation = sim_twin(scenario, duration, DEFAULT_RATE, seed)
         self.place_options = place or {}
         self.name = "sim" if port == "sim" else port
         self.calibration = Calibration()
@@ -197,14 +182,14 @@ class BoardSource(Source):
             setup = start_raw_mode(port, DEFAULT_RATE, DEFAULT_OUT, BANNER_TIMEOUT)
             self.capability = setup.capability
             meta = self.simulation.log.meta if self.simulation is not None else {}
-            place = place_of(meta, **self.place_options)
+            place = resolve_place(meta, **self.place_options)
             keys = setup.capability.keys
             field_ut = place.field_ut or (float(keys["field"]) if float(keys.get("field", "0") or 0) > 0 else None)
             place = Place(field_ut, place.inclination_deg, place.declination_deg, place.gravity_ms2, place.description)
             calibrated = keys.get("cal") == "eeprom"
             if setup.calibration is not None:
                 try:
-                    self.calibration = Calibration.from_upload_line(calibration_line_from_cal(setup.calibration.fields))
+                    self.calibration = calibration_from_cal_line(setup.calibration)
                 except CalibrationError:
                     self.calibration = Calibration()
             has_mag = setup.capability.magnetometer != "none"
@@ -284,22 +269,25 @@ class BoardSource(Source):
             self._emit(messages.upload("failed", 0.0, f"no calibration to upload yet: {problem}"))
             return
         merged = self.calibration.merged(fitted)
-        line = merged.upload_line()
-        self._emit(messages.upload("sending", 0.0, f"sending {len(line)} characters in acknowledged pieces"))
+        size = len(merged.upload_line())
+        self._emit(messages.upload("sending", 0.0, f"sending {size} characters in acknowledged pieces"))
         try:
             result = upload_calibration(
                 port,
-                line,
+                merged,
                 on_line=lambda item: self._lines([item]),
                 progress=lambda fraction: self._emit(messages.upload("sending", fraction, "sending")),
             )
-        except (UploadError, CalibrationError, ValueError) as error:
+        except (UploadError, CalibrationError) as error:
             self._emit(messages.upload("failed", 0.0, str(error)))
+            return
+        if not result.verified:
+            self._emit(messages.upload("failed", 0.0, result.report()))
             return
         self.calibration = merged
         if self.field is not None and merged.hard_iron is not None and merged.soft_iron is not None:
             self.field.set_calibration(merged.hard_iron, merged.soft_iron)
-        self._emit(messages.upload("done", 1.0, result.text))
+        self._emit(messages.upload("done", 1.0, result.report()))
 
 
 def _leave(port: Port) -> None:
@@ -328,7 +316,7 @@ class LogSource(Source):
             dt = np.diff(log.t, prepend=log.t[0] - 1.0 / log.rate_hz)
             self.euler = estimate(log.gyr, log.acc, log.mag, dt).euler
         self.truth = euler_from_quaternion(log.truth) if log.truth is not None else None
-        self.place = place_of(log.meta, **(place or {}))
+        self.place = resolve_place(log, **(place or {}))
         self.field = FieldCheck(_expected(self.place)) if log.mag is not None else None
         if log.mag is not None:
             self.sphere = SphereSession(self.place.field_ut, self.place.inclination_deg, self.place.gravity_ms2)
@@ -365,4 +353,4 @@ class LogSource(Source):
             self._emit(messages.end(f"the replay of {self.name} has ended ({log.t[-1] - log.t[0]:.1f} s)"))
 
 
-__all__ = ["BoardSource", "LogSource", "Source", "place_of"]
+__all__ = ["BoardSource", "LogSource", "Source"]
