@@ -6,32 +6,14 @@
 
 #include <EEPROM.h>
 
+#include "LabanAvrTwi.h"
+
 #if defined(__AVR__)
 #include <avr/eeprom.h>
 #include <avr/io.h>
 #endif
 
 namespace {
-
-/** The bus clock and how long a transfer may take before the bus counts as stuck. */
-const uint32_t kI2cClock = 400000UL;
-const uint32_t kI2cTimeoutMicros = 25000UL;
-
-/** TwoWire::endTransmission's codes (Arduino AVR core 1.8.x). */
-LabanI2cResult FromWire(const uint8_t code) {
-    switch (code) {
-    case 0:
-        return LABAN_I2C_OK;
-    case 2:
-        return LABAN_I2C_NACK_ADDRESS;
-    case 3:
-        return LABAN_I2C_NACK_DATA;
-    case 5:
-        return LABAN_I2C_TIMEOUT;
-    default:
-        return LABAN_I2C_OTHER;
-    }
-}
 
 LabanResetCause ResetCause() {
 #if defined(__AVR__) && defined(MCUSR)
@@ -53,49 +35,21 @@ LabanResetCause ResetCause() {
     return LABAN_RESET_UNKNOWN;
 }
 
-LabanI2cResult WireRead(void *const context, const uint8_t address, const uint8_t reg, uint8_t *const data,
-                        const uint8_t length) {
-    TwoWire &wire = *static_cast<TwoWire *>(context);
-    wire.beginTransmission(address);
-    wire.write(reg);
-    const LabanI2cResult result = FromWire(wire.endTransmission(false));
-    if (result != LABAN_I2C_OK) {
-        return result;
-    }
-    wire.clearWireTimeoutFlag();
-    const uint8_t received = wire.requestFrom(address, length, static_cast<uint8_t>(true));
-    for (uint8_t index = 0; index < received && index < length; index++) {
-        data[index] = static_cast<uint8_t>(wire.read());
-    }
-    if (received == length) {
-        return LABAN_I2C_OK;
-    }
-    return wire.getWireTimeoutFlag() ? LABAN_I2C_TIMEOUT : LABAN_I2C_SHORT;
-}
-
-LabanI2cResult WireWrite(void *const context, const uint8_t address, const uint8_t reg, const uint8_t value) {
-    TwoWire &wire = *static_cast<TwoWire *>(context);
-    wire.beginTransmission(address);
-    wire.write(reg);
-    wire.write(value);
-    return FromWire(wire.endTransmission(true));
-}
-
 }  // namespace
 
-LabanI2c LabanWireTransport(TwoWire &wire) {
-    LabanI2c transport;
-    transport.read = WireRead;
-    transport.write = WireWrite;
-    transport.context = &wire;
-    return transport;
+LabanBoard::LabanBoard(HardwareSerial &serial) : serial_(serial), ownBus_(true) {
+    Attach(LabanAvrTwiTransport());
 }
 
-LabanBoard::LabanBoard(TwoWire &wire, HardwareSerial &serial) : wire_(wire), serial_(serial) {
+LabanBoard::LabanBoard(const LabanI2c &i2c, HardwareSerial &serial) : serial_(serial), ownBus_(false) {
+    Attach(i2c);
+}
+
+void LabanBoard::Attach(const LabanI2c &i2c) {
     /* The functions from a copy in flash (on the AVR a pointer stored by code costs four
-     * instructions), then the three contexts. */
+     * instructions), then the transport and the two contexts. */
     static const LabanDeviceIo functions PROGMEM = {
-        {WireRead, WireWrite, NULL},
+        {NULL, NULL, NULL},
         {EepromRead, EepromWrite, EepromReady, NULL},
         SerialWrite,
         SerialWritable,
@@ -105,7 +59,7 @@ LabanBoard::LabanBoard(TwoWire &wire, HardwareSerial &serial) : wire_(wire), ser
         NULL,
     };
     memcpy_P(&io_, &functions, sizeof io_);
-    io_.i2c.context = &wire;
+    io_.i2c = i2c;
     io_.eeprom.context = this;
     io_.context = this;
 }
@@ -118,9 +72,9 @@ void LabanBoard::begin(const LabanDeviceSettings *settings) {
     }
     const LabanResetCause cause = ResetCause();
     serial_.begin(settings->baud);
-    wire_.begin();
-    wire_.setClock(kI2cClock);
-    wire_.setWireTimeout(kI2cTimeoutMicros, true);
+    if (ownBus_) {
+        LabanAvrTwiBegin();
+    }
     LabanDeviceBegin(&device_, &io_, settings, cause);
 }
 

@@ -1,40 +1,40 @@
 /**
  * @file LabanBoard.h
  * @brief The Arduino glue of the Laban firmware: gives the portable firmware
- *        (core/LabanDevice.h) the board's I2C (a TwoWire, passed in), its serial port
- *        and its EEPROM. This file and LabanBoard.cpp are the only board-specific code.
+ *        (core/LabanDevice.h) the board's I2C, its serial port and its EEPROM. This file,
+ *        LabanBoard.cpp, LabanAvrTwi.{h,c} and LabanWire.h are the only board-specific code.
  *
- *     #include <Wire.h>
- *     #include <Laban.h>
- *     LabanBoard board(Wire, Serial);
- *     void setup() { board.begin(); }
- *     void loop() { board.poll(); }
+ * The bus is the ATmega328P's TWI driven by Laban (LabanAvrTwi.h: master only, polled,
+ * about 2 kB of flash and 200 B of SRAM less than Wire), or any transport the sketch
+ * passes in, such as Wire's when the bus is shared with other Wire devices (LabanWire.h):
+ *
+ *     #include <Laban.h>                    #include <Wire.h>
+ *     LabanBoard board(Serial);             #include <LabanWire.h>
+ *     void setup() { board.begin(); }       LabanBoard board(LabanWireTransport(Wire), Serial);
+ *     void loop() { board.poll(); }         void setup() { LabanWireBegin(Wire); board.begin(); }
  */
 #ifndef LABAN_BOARD_H
 #define LABAN_BOARD_H
 
 #include <Arduino.h>
-#include <Wire.h>
 
 #include "core/LabanDevice.h"
 
-/**
- * Laban's I2C transport (core/LabanI2c.h) over a TwoWire: register reads with a repeated
- * start, single-register writes, Wire's results and its timeout flag turned into
- * LabanI2cResult. The caller begins the bus (and sets its clock and timeout); the
- * transport keeps a pointer to `wire`.
- */
-LabanI2c LabanWireTransport(TwoWire &wire);
-
 class LabanBoard {
 public:
-    /** The bus and the port the board uses (not opened until begin). */
-    LabanBoard(TwoWire &wire, HardwareSerial &serial);
+    /** The ATmega328P's TWI (LabanAvrTwi.h) and `serial` (neither opened until begin). */
+    explicit LabanBoard(HardwareSerial &serial);
 
     /**
-     * Opens the port at settings->baud and the bus at 400 kHz with a 25 ms timeout,
-     * then boots the firmware (banner, sensors, calibration). NULL: the defaults
-     * (LabanDeviceDefaults).
+     * The sketch's own transport (core/LabanI2c.h), whose bus the sketch begins, and
+     * `serial` (not opened until begin).
+     */
+    LabanBoard(const LabanI2c &i2c, HardwareSerial &serial);
+
+    /**
+     * Opens the port at settings->baud and, unless the sketch gave its own transport, the
+     * TWI at 400 kHz (25 ms a transfer at most), then boots the firmware (banner, sensors,
+     * calibration). NULL: the defaults (LabanDeviceDefaults).
      */
     void begin(const LabanDeviceSettings *settings = NULL);
 
@@ -54,8 +54,10 @@ private:
     static uint32_t Micros(void *context);
     static void Delay(void *context, uint16_t milliseconds);
 
-    TwoWire &wire_;
+    void Attach(const LabanI2c &i2c);
+
     HardwareSerial &serial_;
+    bool ownBus_; /**< the TWI is Laban's (LabanAvrTwi), begun by begin */
     LabanDeviceIo io_;
     LabanDevice device_;
 };

@@ -10,10 +10,9 @@
  * work here too ($LBMODE,att switches to attitude lines).
  * Wiring: SDA -> A4, SCL -> A5, VCC -> 5V, GND -> GND.
  */
-#include <Wire.h>
 #include <Laban.h>
 
-LabanBoard board(Wire, Serial);
+LabanBoard board(Serial);  // the MPU6050 and the magnetometer on the TWI (SDA = A4, SCL = A5)
 
 void setup() {
     LabanDeviceSettings settings;

@@ -10,10 +10,9 @@
  * repository describes every line and command; send $LBHELP for the list). Calibrate
  * with `laban calibrate`, which uploads the result into the board's EEPROM.
  */
-#include <Wire.h>
 #include <Laban.h>
 
-LabanBoard board(Wire, Serial);
+LabanBoard board(Serial);  // the MPU6050 and the magnetometer on the TWI (SDA = A4, SCL = A5)
 
 void setup() {
     board.begin();

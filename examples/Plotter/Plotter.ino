@@ -6,10 +6,9 @@
  * still work (send $LBMODE,att from the Serial Monitor for the checksummed lines).
  * Wiring: SDA -> A4, SCL -> A5, VCC -> 5V, GND -> GND.
  */
-#include <Wire.h>
 #include <Laban.h>
 
-LabanBoard board(Wire, Serial);
+LabanBoard board(Serial);  // the MPU6050 and the magnetometer on the TWI (SDA = A4, SCL = A5)
 
 void setup() {
     LabanDeviceSettings settings;

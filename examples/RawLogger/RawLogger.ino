@@ -9,7 +9,7 @@
  * Wiring: SDA -> A4, SCL -> A5, VCC -> 5V, GND -> GND.
  */
 #include <Wire.h>
-#include <Laban.h>
+#include <LabanWire.h>
 
 static void sendCharacter(void *, char character) {
     Serial.write(character);
@@ -22,9 +22,7 @@ static uint32_t sample = 0;
 
 void setup() {
     Serial.begin(115200);
-    Wire.begin();
-    Wire.setClock(400000UL);
-    Wire.setWireTimeout(25000UL, true);
+    LabanWireBegin(Wire);
     i2c = LabanWireTransport(Wire);
     LabanLineInitialise(&line, sendCharacter, NULL);
     LabanLinePrint(&line, LABAN_LINE_HELLO, LABAN_TEXT("Laban,%S,rawlogger"), LABAN_TEXT(LABAN_VERSION));

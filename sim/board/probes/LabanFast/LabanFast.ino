@@ -5,10 +5,9 @@
 // differs (1,000,000: UBRR 1 with U2X at 16 MHz, no rounding error), so that the
 // benchmark can measure what the serial port, not the line formatting, limits.
 // Built by `make sim` with tools/firmware.sh (the firmware's own build).
-#include <Wire.h>
 #include <Laban.h>
 
-LabanBoard board(Wire, Serial);
+LabanBoard board(Serial);
 
 void setup() {
     LabanDeviceSettings settings;

@@ -1,0 +1,138 @@
+/**
+ * @file LabanAvrTwi.c
+ * @brief Laban's polled I2C master on the ATmega328P's TWI (see LabanAvrTwi.h), after
+ *        the datasheet's chapter 22 ("2-wire Serial Interface", master transmitter and
+ *        master receiver modes).
+ */
+#include "LabanAvrTwi.h"
+
+#if defined(__AVR__) && defined(TWCR)
+
+#include <Arduino.h>
+#include <util/twi.h>
+
+/** The bus clock, and how long a transfer may take before the bus counts as stuck. */
+#define LABAN_TWI_CLOCK 400000UL
+#define LABAN_TWI_TIMEOUT_MICROS 25000UL
+
+/** TWCR: clear TWINT (start the next action) with the TWI on, optionally more. */
+#define LABAN_TWI_GO (_BV(TWINT) | _BV(TWEN))
+
+/** One transfer under way: when it began (micros) and how it stands. */
+typedef struct {
+    uint32_t began;
+    LabanI2cResult result;
+} LabanTwiTransfer;
+
+static bool LabanTwiLate(const LabanTwiTransfer *transfer) {
+    return micros() - transfer->began >= LABAN_TWI_TIMEOUT_MICROS;
+}
+
+/** The outcome of an action whose status should have been `wanted`. */
+static LabanI2cResult LabanTwiOutcome(const uint8_t status, const uint8_t wanted) {
+    if (status == wanted) {
+        return LABAN_I2C_OK;
+    }
+    switch (status) {
+    case TW_MT_SLA_NACK:
+        return LABAN_I2C_NACK_ADDRESS;
+    case TW_MT_DATA_NACK:
+        return LABAN_I2C_NACK_DATA;
+    case TW_MR_SLA_NACK:
+        return LABAN_I2C_SHORT; /* nothing came back, as Wire's requestFrom reports it */
+    default:
+        return LABAN_I2C_OTHER;
+    }
+}
+
+/** Starts the action `control` asks for and waits for it, unless the transfer has failed. */
+static void LabanTwiAct(LabanTwiTransfer *transfer, const uint8_t control, const uint8_t wanted) {
+    if (transfer->result != LABAN_I2C_OK) {
+        return;
+    }
+    TWCR = control;
+    while (!(TWCR & _BV(TWINT))) {
+        if (LabanTwiLate(transfer)) {
+            transfer->result = LABAN_I2C_TIMEOUT;
+            return;
+        }
+    }
+    transfer->result = LabanTwiOutcome(TW_STATUS, wanted);
+}
+
+/** Sends one byte (an address or data), unless the transfer has failed. */
+static void LabanTwiSend(LabanTwiTransfer *transfer, const uint8_t byte, const uint8_t wanted) {
+    if (transfer->result == LABAN_I2C_OK) {
+        TWDR = byte;
+        LabanTwiAct(transfer, LABAN_TWI_GO, wanted);
+    }
+}
+
+/** START, the address for a write and the register. */
+static void LabanTwiSelect(LabanTwiTransfer *transfer, const uint8_t address, const uint8_t reg) {
+    transfer->began = micros();
+    transfer->result = LABAN_I2C_OK;
+    LabanTwiAct(transfer, LABAN_TWI_GO | _BV(TWSTA), TW_START);
+    LabanTwiSend(transfer, (uint8_t)(address << 1), TW_MT_SLA_ACK);
+    LabanTwiSend(transfer, reg, TW_MT_DATA_ACK);
+}
+
+/** Ends the transfer: a STOP, or after a timeout the TWI reset so that it lets go of the lines. */
+static LabanI2cResult LabanTwiFinish(LabanTwiTransfer *transfer) {
+    if (transfer->result != LABAN_I2C_TIMEOUT) {
+        TWCR = LABAN_TWI_GO | _BV(TWSTO);
+        while (TWCR & _BV(TWSTO)) {
+            if (LabanTwiLate(transfer)) {
+                transfer->result = LABAN_I2C_TIMEOUT;
+                break;
+            }
+        }
+    }
+    if (transfer->result == LABAN_I2C_TIMEOUT) {
+        TWCR = 0;
+        TWCR = _BV(TWEN);
+    }
+    return transfer->result;
+}
+
+static LabanI2cResult LabanTwiRead(void *const context, const uint8_t address, const uint8_t reg,
+                                   uint8_t *const data, const uint8_t length) {
+    (void)context;
+    LabanTwiTransfer transfer;
+    LabanTwiSelect(&transfer, address, reg);
+    LabanTwiAct(&transfer, LABAN_TWI_GO | _BV(TWSTA), TW_REP_START);
+    LabanTwiSend(&transfer, (uint8_t)((address << 1) | TW_READ), TW_MR_SLA_ACK);
+    for (uint8_t index = 0; index < length && transfer.result == LABAN_I2C_OK; index++) {
+        /* Acknowledge every byte but the last. */
+        const bool last = (uint8_t)(index + 1u) == length;
+        LabanTwiAct(&transfer, last ? LABAN_TWI_GO : LABAN_TWI_GO | _BV(TWEA), last ? TW_MR_DATA_NACK : TW_MR_DATA_ACK);
+        data[index] = TWDR;
+    }
+    return LabanTwiFinish(&transfer);
+}
+
+static LabanI2cResult LabanTwiWrite(void *const context, const uint8_t address, const uint8_t reg,
+                                    const uint8_t value) {
+    (void)context;
+    LabanTwiTransfer transfer;
+    LabanTwiSelect(&transfer, address, reg);
+    LabanTwiSend(&transfer, value, TW_MT_DATA_ACK);
+    return LabanTwiFinish(&transfer);
+}
+
+void LabanAvrTwiBegin(void) {
+    PORTC |= _BV(PORTC4) | _BV(PORTC5);
+    TWSR = 0; /* prescaler 1 */
+    TWBR = (uint8_t)((F_CPU / LABAN_TWI_CLOCK - 16u) / 2u);
+    TWCR = _BV(TWEN);
+}
+
+LabanI2c LabanAvrTwiTransport(void) {
+    LabanI2c transport;
+    transport.read = LabanTwiRead;
+    transport.write = LabanTwiWrite;
+    transport.context = NULL;
+    return transport;
+}
+
+#endif
