@@ -48,8 +48,9 @@ PACKAGE_SOURCES := $(VIEW_BUNDLE) $(CORE_SOURCES) $(shell find python -name '*.p
 
 .PHONY: demo test bench setup sim firmware test-c test-arm test-fuzz test-targets test-lint test-python clean
 
-# The real firmware on the simulated board: the ELF (kept even while it does not fit the
-# Uno: the harness then gives the simulated part more flash, laban.firmware.sim.flash_size_for)
+# The real firmware on the simulated board: the ELF (kept even when a development build
+# does not fit the Uno: the harness then gives the simulated part more flash,
+# laban.firmware.sim.flash_size_for)
 # and laban-board.
 demo: $(STAMPS)/package build/sim/laban-board $(FIRMWARE_ELF)
 	$(BIN)/laban demo
@@ -290,6 +291,7 @@ firmware: $(STAMPS)/apt
 
 # The tests' ELF. One that does not fit the Uno is kept too, with a warning: the
 # firmware-in-the-loop tests then run it on a simulated ATmega328P given more flash
-# (tests/python/firmware_sim.py says so in every run), while make firmware fails.
+# (tests/python/firmware_sim.py says so in every run), while make firmware fails; the
+# main sketch fits today, and runs with the part's own 32 KB.
 $(FIRMWARE_ELF): $(FIRMWARE_SOURCES) $(STAMPS)/apt
 	tools/firmware.sh --allow-oversize LabanFirmware || { rm -f $@; exit 1; }

@@ -66,7 +66,7 @@ def output_rate(rate: float) -> int:
 
 
 def register_read_periods(length: int) -> int:
-    """SCL periods of a register read of `length` bytes as Wire does it (docs/sim.md):
+    """SCL periods of a register read of `length` bytes as the firmware does it (docs/sim.md):
     START, SLA+W, register, repeated START, SLA+R, the bytes, STOP; 9 periods a byte
     with its acknowledge, 1 for a START or STOP."""
     return 1 + 9 + 9 + 1 + 9 + 9 * length + 1
@@ -176,7 +176,7 @@ class BoardRun:
 
     @property
     def bus_share(self) -> float:
-        """The bus's share of the run's time (the CPU waits through it: Wire blocks)."""
+        """The bus's share of the run's time (the CPU waits through it: the TWI driver polls)."""
         return float(self.summary["i2c"]["busy_us"]) / (float(self.summary["simulated_s"]) * 1e6)
 
     @property
@@ -296,7 +296,8 @@ def _i2c(run: BoardRun, scl_hz: float) -> tuple[list[str], float]:
         f"| I²C, HMC5883L: one reading (status 1 B, data 6 B: 2 reads), per reading | {cell(magnetometer)} |",
         f"| I²C measured at 200 Hz (harness, the whole run): MPU6050 per sample | "
         f"{(mpu['bytes_read'] + mpu['bytes_written']) / samples:.1f} B in {mpu['transactions'] / samples:.2f} "
-        f"transactions, {mpu['bus_us'] / samples:,.0f} µs (the loop polls an empty FIFO while idle) |",
+        f"transactions, {mpu['bus_us'] / samples:,.0f} µs, {mpu['bus_us'] / mpu['transactions']:,.0f} µs from START "
+        f"to STOP a transaction (the loop polls an empty FIFO while idle) |",
         f"| I²C measured at 200 Hz: HMC5883L per measurement read | "
         f"{(mag['bytes_read'] + mag['bytes_written']) / mag['measurements']:.1f} B, "
         f"{mag['bus_us'] / mag['measurements']:,.0f} µs (status polls included) |",
@@ -382,9 +383,10 @@ def section(avr_reports: dict[tuple[str, float], avr_bench.Report] | None = None
         f"{1 / out_per_sample:g} samples, the bus of one packet per poll and the magnetometer) | "
         f"{_cycles(per_sample_total)}: {100 * per_sample_total * 200.0 / FREQUENCY_HZ:.0f} % of the CPU at 200 Hz |",
         "",
-        "The bus times are the modelled bus's (400 kHz SCL, docs/sim.md) for the firmware's transfers; Wire "
-        "blocks through each, so the CPU waits that long and a little more (Wire's interrupt between bytes: a "
-        "14-byte read is 390 µs on the bus and about 500 µs from START to STOP). The harness's own figures are "
+        "The bus times are the modelled bus's (400 kHz SCL, docs/sim.md) for the firmware's transfers; the "
+        "firmware's TWI driver (src/LabanAvrTwi.c) polls through each, so the CPU waits that long and a little "
+        "more (a few cycles between a byte's end and the next; Arduino's Wire, whose interrupt runs between "
+        "bytes, takes about 500 µs from START to STOP for a 14-byte read of 390 µs on the bus). The harness's own figures are "
         "over the whole 200 Hz run (boot included), divided by the MPU6050's samples. The serial port's cost "
         "(Serial.write per character and its interrupt) is not in the formatting figures: it is in the "
         "firmware's load below.",

@@ -24,8 +24,14 @@ typedef struct {
     LabanI2cResult result;
 } LabanTwiTransfer;
 
-static bool LabanTwiLate(const LabanTwiTransfer *transfer) {
-    return micros() - transfer->began >= LABAN_TWI_TIMEOUT_MICROS;
+/**
+ * Whether the transfer has run out of time, asked in a wait loop at its spin-th turn:
+ * micros() (about 60 cycles) only every 256th turn, so that the loop sees TWINT or TWSTO
+ * within a few cycles (a byte at 400 kHz is 360 cycles) and the timeout still ends
+ * within 0.1 ms of its 25.
+ */
+static bool LabanTwiLate(const LabanTwiTransfer *transfer, const uint8_t spin) {
+    return spin == 0 && micros() - transfer->began >= LABAN_TWI_TIMEOUT_MICROS;
 }
 
 /** The outcome of an action whose status should have been `wanted`. */
@@ -51,8 +57,9 @@ static void LabanTwiAct(LabanTwiTransfer *transfer, const uint8_t control, const
         return;
     }
     TWCR = control;
+    uint8_t spin = 0;
     while (!(TWCR & _BV(TWINT))) {
-        if (LabanTwiLate(transfer)) {
+        if (LabanTwiLate(transfer, ++spin)) {
             transfer->result = LABAN_I2C_TIMEOUT;
             return;
         }
@@ -81,8 +88,9 @@ static void LabanTwiSelect(LabanTwiTransfer *transfer, const uint8_t address, co
 static LabanI2cResult LabanTwiFinish(LabanTwiTransfer *transfer) {
     if (transfer->result != LABAN_I2C_TIMEOUT) {
         TWCR = LABAN_TWI_GO | _BV(TWSTO);
+        uint8_t spin = 0;
         while (TWCR & _BV(TWSTO)) {
-            if (LabanTwiLate(transfer)) {
+            if (LabanTwiLate(transfer, ++spin)) {
                 transfer->result = LABAN_I2C_TIMEOUT;
                 break;
             }

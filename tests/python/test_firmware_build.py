@@ -2,7 +2,8 @@
 library found by its #include, compiled from src/, the IDE's options only), with
 Debian's toolchain (arduino-builder, gcc-avr, arduino-core-avr): tools/firmware.sh --ide.
 Their sizes are measured by make bench (docs/benchmarks.md), not asserted here, except
-what the Uno cannot hold at all."""
+what the Uno cannot hold at all: the main sketch as make firmware builds it, and the raw
+logger as the IDE builds it, must fit."""
 
 from __future__ import annotations
 
@@ -12,7 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from laban.firmware.sim import UNO_FLASH
+from firmware_sim import FIRMWARE, require_built
+from laban.firmware.sim import UNO_FLASH, flash_size_for, program_size
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted(path.name for path in (ROOT / "examples").iterdir() if (path / f"{path.name}.ino").is_file())
@@ -54,3 +56,13 @@ def test_the_sizes_are_reported_and_the_raw_logger_fits_the_uno(ide_build: str) 
     assert set(sizes) == set(EXAMPLES), ide_build
     flash, ram = sizes["RawLogger"]
     assert flash <= UNO_FLASH and ram <= UNO_SRAM, sizes
+
+
+def test_the_main_sketch_as_make_firmware_builds_it_fits_the_uno() -> None:
+    """The tests' ELF (tools/firmware.sh, Laban's build): its .text + .data within the
+    Uno's 32,256 B, so the firmware tests run it with the ATmega328P's own 32 KB."""
+    require_built()
+    flash, ram = program_size(FIRMWARE)
+    assert flash <= UNO_FLASH, f"{FIRMWARE.name}: {flash} B of flash, the Uno holds {UNO_FLASH}"
+    assert ram <= UNO_SRAM, f"{FIRMWARE.name}: {ram} B of static SRAM"
+    assert flash_size_for(FIRMWARE) is None
