@@ -386,8 +386,9 @@ def section(avr_reports: dict[tuple[str, float], avr_bench.Report] | None = None
         "The bus times are the modelled bus's (400 kHz SCL, docs/sim.md) for the firmware's transfers; the "
         "firmware's TWI driver (src/LabanAvrTwi.c) polls through each, so the CPU waits that long and a little "
         "more (a few cycles between a byte's end and the next; Arduino's Wire, whose interrupt runs between "
-        "bytes, takes about 500 µs from START to STOP for a 14-byte read of 390 µs on the bus). The harness's own figures are "
-        "over the whole 200 Hz run (boot included), divided by the MPU6050's samples. The serial port's cost "
+        "bytes, takes about 500 µs from START to STOP for a 14-byte read of 390 µs on the bus). The harness's "
+        "own figures are over the whole 200 Hz run (boot included), divided by the MPU6050's samples. The serial "
+        "port's cost "
         "(Serial.write per character and its interrupt) is not in the formatting figures: it is in the "
         "firmware's load below.",
         "",

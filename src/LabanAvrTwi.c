@@ -22,7 +22,7 @@
 typedef struct {
     uint32_t began;
     LabanI2cResult result;
-} LabanTwiTransfer;
+} Transfer;
 
 /**
  * Whether the transfer has run out of time, asked in a wait loop at its spin-th turn:
@@ -30,12 +30,12 @@ typedef struct {
  * within a few cycles (a byte at 400 kHz is 360 cycles) and the timeout still ends
  * within 0.1 ms of its 25.
  */
-static bool LabanTwiLate(const LabanTwiTransfer *transfer, const uint8_t spin) {
+static bool Late(const Transfer *transfer, const uint8_t spin) {
     return spin == 0 && micros() - transfer->began >= LABAN_TWI_TIMEOUT_MICROS;
 }
 
 /** The outcome of an action whose status should have been `wanted`. */
-static LabanI2cResult LabanTwiOutcome(const uint8_t status, const uint8_t wanted) {
+static LabanI2cResult Outcome(const uint8_t status, const uint8_t wanted) {
     if (status == wanted) {
         return LABAN_I2C_OK;
     }
@@ -52,45 +52,45 @@ static LabanI2cResult LabanTwiOutcome(const uint8_t status, const uint8_t wanted
 }
 
 /** Starts the action `control` asks for and waits for it, unless the transfer has failed. */
-static void LabanTwiAct(LabanTwiTransfer *transfer, const uint8_t control, const uint8_t wanted) {
+static void Act(Transfer *transfer, const uint8_t control, const uint8_t wanted) {
     if (transfer->result != LABAN_I2C_OK) {
         return;
     }
     TWCR = control;
     uint8_t spin = 0;
     while (!(TWCR & _BV(TWINT))) {
-        if (LabanTwiLate(transfer, ++spin)) {
+        if (Late(transfer, ++spin)) {
             transfer->result = LABAN_I2C_TIMEOUT;
             return;
         }
     }
-    transfer->result = LabanTwiOutcome(TW_STATUS, wanted);
+    transfer->result = Outcome(TW_STATUS, wanted);
 }
 
 /** Sends one byte (an address or data), unless the transfer has failed. */
-static void LabanTwiSend(LabanTwiTransfer *transfer, const uint8_t byte, const uint8_t wanted) {
+static void Send(Transfer *transfer, const uint8_t byte, const uint8_t wanted) {
     if (transfer->result == LABAN_I2C_OK) {
         TWDR = byte;
-        LabanTwiAct(transfer, LABAN_TWI_GO, wanted);
+        Act(transfer, LABAN_TWI_GO, wanted);
     }
 }
 
 /** START, the address for a write and the register. */
-static void LabanTwiSelect(LabanTwiTransfer *transfer, const uint8_t address, const uint8_t reg) {
+static void Select(Transfer *transfer, const uint8_t address, const uint8_t reg) {
     transfer->began = micros();
     transfer->result = LABAN_I2C_OK;
-    LabanTwiAct(transfer, LABAN_TWI_GO | _BV(TWSTA), TW_START);
-    LabanTwiSend(transfer, (uint8_t)(address << 1), TW_MT_SLA_ACK);
-    LabanTwiSend(transfer, reg, TW_MT_DATA_ACK);
+    Act(transfer, LABAN_TWI_GO | _BV(TWSTA), TW_START);
+    Send(transfer, (uint8_t)(address << 1), TW_MT_SLA_ACK);
+    Send(transfer, reg, TW_MT_DATA_ACK);
 }
 
 /** Ends the transfer: a STOP, or after a timeout the TWI reset so that it lets go of the lines. */
-static LabanI2cResult LabanTwiFinish(LabanTwiTransfer *transfer) {
+static LabanI2cResult Finish(Transfer *transfer) {
     if (transfer->result != LABAN_I2C_TIMEOUT) {
         TWCR = LABAN_TWI_GO | _BV(TWSTO);
         uint8_t spin = 0;
         while (TWCR & _BV(TWSTO)) {
-            if (LabanTwiLate(transfer, ++spin)) {
+            if (Late(transfer, ++spin)) {
                 transfer->result = LABAN_I2C_TIMEOUT;
                 break;
             }
@@ -103,29 +103,32 @@ static LabanI2cResult LabanTwiFinish(LabanTwiTransfer *transfer) {
     return transfer->result;
 }
 
-static LabanI2cResult LabanTwiRead(void *const context, const uint8_t address, const uint8_t reg,
+static LabanI2cResult Read(void *const context, const uint8_t address, const uint8_t reg,
                                    uint8_t *const data, const uint8_t length) {
     (void)context;
-    LabanTwiTransfer transfer;
-    LabanTwiSelect(&transfer, address, reg);
-    LabanTwiAct(&transfer, LABAN_TWI_GO | _BV(TWSTA), TW_REP_START);
-    LabanTwiSend(&transfer, (uint8_t)((address << 1) | TW_READ), TW_MR_SLA_ACK);
+    Transfer transfer;
+    Select(&transfer, address, reg);
+    Act(&transfer, LABAN_TWI_GO | _BV(TWSTA), TW_REP_START);
+    Send(&transfer, (uint8_t)((address << 1) | TW_READ), TW_MR_SLA_ACK);
     for (uint8_t index = 0; index < length && transfer.result == LABAN_I2C_OK; index++) {
         /* Acknowledge every byte but the last. */
-        const bool last = (uint8_t)(index + 1u) == length;
-        LabanTwiAct(&transfer, last ? LABAN_TWI_GO : LABAN_TWI_GO | _BV(TWEA), last ? TW_MR_DATA_NACK : TW_MR_DATA_ACK);
+        if ((uint8_t)(index + 1u) == length) {
+            Act(&transfer, LABAN_TWI_GO, TW_MR_DATA_NACK);
+        } else {
+            Act(&transfer, LABAN_TWI_GO | _BV(TWEA), TW_MR_DATA_ACK);
+        }
         data[index] = TWDR;
     }
-    return LabanTwiFinish(&transfer);
+    return Finish(&transfer);
 }
 
-static LabanI2cResult LabanTwiWrite(void *const context, const uint8_t address, const uint8_t reg,
+static LabanI2cResult Write(void *const context, const uint8_t address, const uint8_t reg,
                                     const uint8_t value) {
     (void)context;
-    LabanTwiTransfer transfer;
-    LabanTwiSelect(&transfer, address, reg);
-    LabanTwiSend(&transfer, value, TW_MT_DATA_ACK);
-    return LabanTwiFinish(&transfer);
+    Transfer transfer;
+    Select(&transfer, address, reg);
+    Send(&transfer, value, TW_MT_DATA_ACK);
+    return Finish(&transfer);
 }
 
 void LabanAvrTwiBegin(void) {
@@ -137,8 +140,8 @@ void LabanAvrTwiBegin(void) {
 
 LabanI2c LabanAvrTwiTransport(void) {
     LabanI2c transport;
-    transport.read = LabanTwiRead;
-    transport.write = LabanTwiWrite;
+    transport.read = Read;
+    transport.write = Write;
     transport.context = NULL;
     return transport;
 }
