@@ -132,7 +132,13 @@ static LabanI2cResult Write(void *const context, const uint8_t address, const ui
 }
 
 void LabanAvrTwiBegin(void) {
-    PORTC |= _BV(PORTC4) | _BV(PORTC5);
+#if defined(__AVR_ATmega328P__) || defined(__AVR_ATmega328__) || defined(__AVR_ATmega168__) || \
+    defined(__AVR_ATmega168P__)
+    PORTC |= _BV(PORTC4) | _BV(PORTC5); /* SDA = PC4 (A4), SCL = PC5 (A5) */
+#else
+    digitalWrite(SDA, HIGH); /* the other AVR boards' TWI pins, by the core's pin tables */
+    digitalWrite(SCL, HIGH);
+#endif
     TWSR = 0; /* prescaler 1 */
     TWBR = (uint8_t)((F_CPU / LABAN_TWI_CLOCK - 16u) / 2u);
     TWCR = _BV(TWEN);

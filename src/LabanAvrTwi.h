@@ -1,7 +1,8 @@
 /**
  * @file LabanAvrTwi.h
  * @brief Laban's own I2C master on the ATmega328P's TWI (the Uno's and Nano's SDA = A4,
- *        SCL = A5), in place of Arduino's Wire for a sketch that has the bus to itself.
+ *        SCL = A5; any AVR board's SDA and SCL pins), in place of Arduino's Wire for a
+ *        sketch that has the bus to itself.
  *
  * Master only and polled (no interrupt, no buffer, no state in SRAM): each call drives a
  * whole transfer through the TWI's registers and returns when it is done. 400 kHz.
