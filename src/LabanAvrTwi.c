@@ -36,7 +36,9 @@ static bool Late(const Transfer *transfer, const uint8_t spin) {
 
 /** The outcome of an action whose status should have been `wanted`. */
 static LabanI2cResult Outcome(const uint8_t status, const uint8_t wanted) {
-    if (status == wanted) {
+    /* A transfer's START may report a repeated START (0x10): after a reset in the middle
+     * of a transfer the bus can still count as ours. Wire takes either too. */
+    if (status == wanted || (wanted == TW_START && status == TW_REP_START)) {
         return LABAN_I2C_OK;
     }
     switch (status) {

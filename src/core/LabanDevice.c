@@ -216,10 +216,14 @@ static void StartMagnetometer(LabanDevice *const device) {
         status = LabanSensorsConfigureMagnetometer(&io->i2c, setup, &device->settings.hmc, &device->settings.qmc);
     }
     if (status == LABAN_SENSORS_OK && setup->magChip == LABAN_MAG_HMC5883L) {
-        /* Continuous at 75 Hz: a reading within three periods, or its RDY bit is broken. */
-        io->delay(io->context, 50);
+        /* Continuous at 75 Hz: a reading within three periods, or its RDY bit is broken.
+         * RDY is also low for the 250 us before each new reading: a second look 1 ms
+         * later, so that a status read in that window does not condemn a good part. */
         bool fresh = false;
-        status = LabanSensorsReadMagnetometer(&io->i2c, setup, device->magCounts, &fresh, &device->magValid);
+        for (uint8_t look = 0; look < 2 && status == LABAN_SENSORS_OK && !fresh; look++) {
+            io->delay(io->context, look == 0 ? 50 : 1);
+            status = LabanSensorsReadMagnetometer(&io->i2c, setup, device->magCounts, &fresh, &device->magValid);
+        }
         if (status == LABAN_SENSORS_OK && !fresh) {
             setup->magChip = LABAN_MAG_HMC5883L_NO_RDY;
             LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
