@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
 
 from . import plots
 from .calibration import Calibration, place_at, report, save_calibration
@@ -73,11 +74,17 @@ class BoardDemo:
         return next(row for row in self.board_rows + self.host_rows if row.name == name)
 
 
+def _board_scored(log: Log) -> NDArray[np.bool_]:
+    """The rows of the board's log that are scored: an ATT line and truth, after its start-up."""
+    assert log.euler is not None and log.truth is not None
+    scored = np.all(np.isfinite(log.euler), axis=1) & np.all(np.isfinite(log.truth), axis=1)
+    return np.asarray(scored & (log.t >= log.t[0] + BOARD_START_UP_S), dtype=np.bool_)
+
+
 def _board_errors(name: str, log: Log) -> AngleErrors:
     """The board's ATT roll, pitch and heading against the truth, after its start-up."""
     assert log.euler is not None and log.truth is not None
-    scored = np.all(np.isfinite(log.euler), axis=1) & np.all(np.isfinite(log.truth), axis=1)
-    scored &= log.t >= log.t[0] + BOARD_START_UP_S
+    scored = _board_scored(log)
     return _errors(name, log.euler[scored], euler_from_quaternion(log.truth[scored]))
 
 
@@ -188,16 +195,13 @@ def _figures(demo: BoardDemo) -> list[Path]:
             raw, result.mag, "guided tumble on the board: magnetometer before and after"
         )
         written.append(plots.save(figure, out / "calibration.png"))
+    # The rows the table scores, each log against its own truth: the legend's RMS is the table's.
     headings = {}
-    truth = None
     for name, log in (("board, uncalibrated", demo.before), ("board, calibrated in place", demo.after)):
-        assert log.euler is not None and log.truth is not None
-        shown = np.all(np.isfinite(log.euler), axis=1)
-        headings[name] = log.euler[shown, 2]
-        truth = euler_from_quaternion(log.truth[shown])[:, 2]
-        t = log.t[shown] - log.t[0]
-    assert truth is not None
-    figure = plots.plot_headings(t, truth, headings, "compass tour on the board: its heading against the truth")
+        shown = _board_scored(log)
+        truth = euler_from_quaternion(np.asarray(log.truth)[shown])[:, 2]
+        headings[name] = (log.t[shown] - log.t[0], np.asarray(log.euler)[shown, 2], truth)
+    figure = plots.plot_headings(headings, "compass tour on the board: its heading against the truth")
     written.append(plots.save(figure, out / "tour-heading.png"))
     return written
 

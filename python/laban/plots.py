@@ -286,13 +286,15 @@ def plot_group_bars(groups: Mapping[str, Mapping[str, ErrorSummary]], title: str
 
 
 def plot_headings(
-    t: NDArray[np.float64], truth: NDArray[np.float64], series: Mapping[str, NDArray[np.float64]], title: str
+    series: Mapping[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]], title: str
 ) -> Figure:
-    """Heading against time (truth and each series, degrees 0..360) and each series'
-    error against the truth (wrapped into ±180°)."""
+    """Heading against time and each series' error against its own truth (wrapped into
+    ±180°). `series`: name -> (t in s, heading, true heading), degrees 0..360; the first
+    series' truth is drawn."""
     figure, axes = plt.subplots(2, 1, sharex=True, figsize=(11, 6), layout="constrained")
-    _wrapped_line(axes[0], t, truth, color="k", lw=2.0, label="truth")
-    for name, heading in series.items():
+    for index, (name, (t, heading, truth)) in enumerate(series.items()):
+        if index == 0:
+            _wrapped_line(axes[0], t, truth, color="k", lw=2.0, label="truth")
         error = wrap_180(heading - truth)
         rms = float(np.sqrt(np.nanmean(error**2)))
         _wrapped_line(axes[0], t, heading, lw=0.9, label=name)

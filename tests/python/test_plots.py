@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from laban import plots, twin
@@ -77,3 +78,18 @@ def test_fit_figure_has_no_blank_panel():
     assert not summary.axison
     text = summary.texts[0].get_text()
     assert "hard iron (µT)" in text and f"{fit.hard_iron[0]:7.2f}" in text and "coverage" in text
+
+
+def test_each_heading_error_is_against_its_own_truth():
+    """Two recordings of a tour need not start on the same sample: each series' error
+    (the lower panel, and the RMS in its legend) is against its own truth."""
+    t = np.arange(0.0, 10.0, 0.1)
+    truth_a = np.mod(36.0 * t, 360.0)
+    truth_b = np.mod(36.0 * t + 90.0, 360.0)  # the same tour, a quarter turn later
+    series = {"a": (t, np.mod(truth_a + 2.0, 360.0), truth_a), "b": (t, np.mod(truth_b - 3.0, 360.0), truth_b)}
+    figure = plots.plot_headings(series, "test")
+    errors = {line.get_label().split(" ")[0]: line.get_ydata() for line in figure.axes[1].get_lines()}
+    np.testing.assert_allclose(errors["a"], 2.0, atol=1e-9)
+    np.testing.assert_allclose(errors["b"], -3.0, atol=1e-9)
+    labels = [line.get_label() for line in figure.axes[1].get_lines()]
+    assert labels == ["a (RMS 2.00°)", "b (RMS 3.00°)"]
