@@ -210,7 +210,7 @@ class Monitor:
                     self._decode(raw)
                     self._restart(line)
                     break
-            except (ProtocolError, ValueError):
+            except ProtocolError:
                 self.port.corrupt += 1
         else:
             self._decode(raw)

@@ -580,7 +580,7 @@ def record(
                 if line.kind == "RAW":
                     try:
                         sample = RawSample.from_line(line)
-                    except (ProtocolError, ValueError):
+                    except ProtocolError:
                         port.corrupt += 1
                         continue
                     if pending is not None:
@@ -606,7 +606,7 @@ def record(
                 elif line.kind == "ATT":
                     try:
                         attitude = Attitude.from_line(line)
-                    except (ProtocolError, ValueError):
+                    except ProtocolError:
                         port.corrupt += 1
                         continue
                     if pending is not None and attitude.sample == pending.sample:

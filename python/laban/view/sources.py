@@ -224,7 +224,7 @@ class BoardSource(Source):
             if line.kind == "RAW":
                 try:
                     samples.append(RawSample.from_line(line))
-                except (ProtocolError, ValueError):
+                except ProtocolError:
                     continue
         if samples:
             self._raw(samples)
@@ -232,7 +232,7 @@ class BoardSource(Source):
             if line.kind == "ATT":
                 try:
                     a = Attitude.from_line(line)
-                except (ProtocolError, ValueError):
+                except ProtocolError:
                     continue
                 t = a.sample / self.capability.rate_hz
                 if self.field is not None:
