@@ -11,6 +11,7 @@
 #if defined(__AVR__)
 #include <avr/eeprom.h>
 #include <avr/io.h>
+#include <util/delay.h>
 #endif
 
 namespace {
@@ -145,6 +146,14 @@ uint32_t LabanBoard::Micros(void *) {
     return micros();
 }
 
-void LabanBoard::Delay(void *, const uint16_t milliseconds) {
+void LabanBoard::Delay(void *, uint16_t milliseconds) {
+    /* Busy milliseconds (boot only) rather than Arduino's delay(): 32 bytes less (92 as
+     * the IDE builds it); the interrupts make each a few microseconds longer. */
+#if defined(__AVR__)
+    for (; milliseconds != 0; milliseconds--) {
+        _delay_ms(1);
+    }
+#else
     delay(milliseconds);
+#endif
 }
