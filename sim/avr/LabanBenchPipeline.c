@@ -134,8 +134,10 @@ void LabanBenchEstimatorUpdate(const float *const input) {
     LABAN_STAGE(STAGE_DECODE);
     const LabanMpu6050Raw raw = LabanMpu6050ParseBurst(packet);
     LabanVector3 readings[3];
-    LabanCalibrationApplyCounts(&calibration.gyroscope, gyroShape, raw.gyro, gyroScale, &readings[0].x);
-    LabanCalibrationApplyCounts(&calibration.accelerometer, accelShape, raw.accel, accelScale, &readings[1].x);
+    ScaleCounts(raw.gyro, gyroScale, &readings[0].x);
+    LabanCalibrationApplyShape(&calibration.gyroscope, gyroShape, &readings[0].x, &readings[0].x);
+    ScaleCounts(raw.accel, accelScale, &readings[1].x);
+    LabanCalibrationApplyShape(&calibration.accelerometer, accelShape, &readings[1].x, &readings[1].x);
     readings[2] = LabanVector3Make(NAN, NAN, NAN);
     int16_t magCounts[3] = {0, 0, 0};
     if (withField) {
@@ -148,9 +150,9 @@ void LabanBenchEstimatorUpdate(const float *const input) {
             }
         }
         if (valid) {
-            ScaleCounts(magCounts, magScale, &readings[2].x);
-            LabanAxisMapToBodyMany(&LabanAxisMapIdentity, &readings[2].x, 1, &readings[2].x);
-            LabanCalibrationApplyMany(&calibration.magnetometer, &readings[2].x, 1, &readings[2].x);
+            ScaleCounts(magCounts, magScale, &readings[2].x); /* the device's, with the axis map */
+            LabanCalibrationApplyShape(&calibration.magnetometer, LABAN_CALIBRATION_SHAPE_FULL, &readings[2].x,
+                                       &readings[2].x);
         }
     }
     LABAN_STAGE(LABAN_STAGE_UPDATE);

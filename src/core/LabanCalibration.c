@@ -12,11 +12,15 @@ const LabanSensorCalibration LabanSensorCalibrationIdentity = {
     {{{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}},
 };
 
-/* One row of three floats: out = M · (in - offset). Loops rather than the unrolled
- * LabanMatrix3MultiplyVector: the same operations in the same order (so the same
- * results), a third of the code on the AVR; by pointer, as the AVR passes structs by
- * value at a cost of their size in moves on every call. */
-static void ApplyRow(const LabanSensorCalibration *const calibration, const float *const in, float *const out) {
+/* One row of three floats: out = M · (in - offset), M of the given shape (a
+ * LABAN_CALIBRATION_SHAPE_*): the full sums, or for a diagonal or identity matrix the
+ * same sums without their terms of zero (x + y·0 is x) and, for the identity, the
+ * products by one: the same numbers (but for the sign of a zero). Loops rather than the
+ * unrolled LabanMatrix3MultiplyVector: the same operations in the same order (so the
+ * same results), a third of the code on the AVR; by pointer, as the AVR passes structs
+ * by value at a cost of their size in moves on every call. in and out may be the same. */
+void LabanCalibrationApplyShape(const LabanSensorCalibration *const calibration, const uint8_t shape,
+                                const float *const in, float *const out) {
     const float *const offset = &calibration->offset.x;
     float difference[3];
     for (uint8_t axis = 0; axis < 3; axis++) {
@@ -24,23 +28,29 @@ static void ApplyRow(const LabanSensorCalibration *const calibration, const floa
     }
     for (uint8_t row = 0; row < 3; row++) {
         const float *const m = calibration->matrix.m[row];
-        float sum = m[0] * difference[0];
-        sum += m[1] * difference[1];
-        sum += m[2] * difference[2];
+        float sum = difference[row];
+        if (shape == LABAN_CALIBRATION_SHAPE_FULL) {
+            sum = m[0] * difference[0];
+            for (uint8_t column = 1; column < 3; column++) {
+                sum += m[column] * difference[column];
+            }
+        } else if (shape == LABAN_CALIBRATION_SHAPE_DIAGONAL) {
+            sum = m[row] * sum;
+        }
         out[row] = sum;
     }
 }
 
 LabanVector3 LabanCalibrationApply(const LabanSensorCalibration *const calibration, const LabanVector3 reading) {
     LabanVector3 out;
-    ApplyRow(calibration, &reading.x, &out.x);
+    LabanCalibrationApplyShape(calibration, LABAN_CALIBRATION_SHAPE_FULL, &reading.x, &out.x);
     return out;
 }
 
 void LabanCalibrationApplyMany(const LabanSensorCalibration *const calibration, const float *const in,
                                const size_t count, float *const out) {
     for (size_t index = 0; index < count; index++) {
-        ApplyRow(calibration, &in[3 * index], &out[3 * index]);
+        LabanCalibrationApplyShape(calibration, LABAN_CALIBRATION_SHAPE_FULL, &in[3 * index], &out[3 * index]);
     }
 }
 
@@ -70,18 +80,7 @@ void LabanCalibrationApplyCounts(const LabanSensorCalibration *const calibration
     for (uint8_t axis = 0; axis < 3; axis++) {
         reading[axis] = (float)counts[axis] * scale;
     }
-    if (shape == LABAN_CALIBRATION_SHAPE_FULL) {
-        ApplyRow(calibration, reading, out);
-        return;
-    }
-    /* ApplyRow's sums without their terms of zero (x + y·0 is x) and, for the identity,
-     * the products by one: the same numbers (but for the sign of a zero). */
-    const float *const offset = &calibration->offset.x;
-    for (uint8_t axis = 0; axis < 3; axis++) {
-        const float difference = reading[axis] - offset[axis];
-        out[axis] = shape == LABAN_CALIBRATION_SHAPE_IDENTITY ? difference
-                                                              : calibration->matrix.m[axis][axis] * difference;
-    }
+    LabanCalibrationApplyShape(calibration, shape, reading, out);
 }
 
 void LabanCalibrationSetDefaults(LabanCalibrationSet *const set) {

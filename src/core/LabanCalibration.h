@@ -118,6 +118,12 @@ uint8_t LabanCalibrationShape(const LabanSensorCalibration *calibration);
 void LabanCalibrationApplyCounts(const LabanSensorCalibration *calibration, uint8_t shape, const int16_t *counts,
                                  float scale, float *out);
 
+/** One reading in the calibration's frame, out[3] = matrix · (in[3] - offset), for a
+ *  matrix of the given shape (LabanCalibrationShape; LABAN_CALIBRATION_SHAPE_FULL for any
+ *  matrix): LabanCalibrationApplyCounts after its counts are scaled. `out` may be `in`. */
+void LabanCalibrationApplyShape(const LabanSensorCalibration *calibration, uint8_t shape, const float *in,
+                                float *out);
+
 #ifdef __cplusplus
 }
 #endif

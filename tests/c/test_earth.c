@@ -111,6 +111,12 @@ static void TestCalibrationCounts(void) {
         /* the full product taken for any shape gives the same */
         LabanCalibrationApplyCounts(&calibration, LABAN_CALIBRATION_SHAPE_FULL, counts, scale, out);
         CHECK(out[0] == full.x && out[1] == full.y && out[2] == full.z);
+        /* LabanCalibrationApplyShape of the scaled counts, in place, as the firmware calls it */
+        for (int i = 0; i < 3; i++) {
+            out[i] = (float)counts[i] * scale;
+        }
+        LabanCalibrationApplyShape(&calibration, found, out, out);
+        CHECK(out[0] == full.x && out[1] == full.y && out[2] == full.z);
     }
     /* a single element off the diagonal makes the matrix full; one diagonal element not 1, diagonal */
     LabanSensorCalibration one = LabanSensorCalibrationIdentity;
