@@ -162,7 +162,9 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
         LabanLinePutFlash(line, LABAN_TEXT("none")); /* not found (yet: the boot is tried again) */
     }
     LabanLinePutFlash(line, LABAN_TEXT(",mag="));
-    LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT("none\0HMC5883L\0HMC5883L-nordy\0QMC5883L"), (uint8_t)chip));
+    LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT("none\0" LABAN_PHRASE_HMC5883L "\0" LABAN_PHRASE_HMC5883L
+                                                         "-nordy\0QMC5883L"),
+                                              (uint8_t)chip));
     if (chip != LABAN_MAG_NONE) {
         LabanLinePutFlash(line, LABAN_TEXT("@"));
         LabanLinePutHex(line, setup->magAddress);
@@ -183,10 +185,10 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
     LabanLineAppend(line, LABAN_TEXT(",magrate=%u,mode=%S,est=laban,cal=%S,calflags=%u,decl="),
                     chip == LABAN_MAG_NONE ? 0u : chip == LABAN_MAG_QMC5883L ? 100u : 75u,
                     LabanCommandModeName(device->mode),
-                    device->calibration.flags != 0 ? LABAN_TEXT("eeprom") : LABAN_TEXT("defaults"),
+                    device->calibration.flags != 0 ? LABAN_TEXT(LABAN_PHRASE_EEPROM) : LABAN_TEXT("defaults"),
                     (unsigned)device->calibration.flags);
     LabanLinePutFixed(line, device->calibration.declinationDeg, 2);
-    LabanLinePutFlash(line, LABAN_TEXT(",field="));
+    LabanLinePutFlash(line, LABAN_TEXT("," LABAN_PHRASE_FIELD "="));
     LabanLinePutFixed(line, device->calibration.fieldUt, 1);
     LabanLinePutFlash(line, LABAN_TEXT(",baud="));
     LabanLinePutUnsigned(line, settings->baud);
@@ -216,14 +218,15 @@ void LabanDeviceCalibrationLine(LabanDevice *const device) {
 void LabanDeviceBusMessage(LabanDevice *const device, const LabanLineType type) {
     LABAN_DEVICE_SAY(device, type,
                      device->setup.lastResult == LABAN_I2C_TIMEOUT
-                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; check for shorts and "
-                                      "pull-ups; power-cycle")
-                         : LABAN_TEXT("bus,I2C transfer failed: check wires and pull-ups"));
+                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; " LABAN_PHRASE_CHECK
+                                      " for shorts" LABAN_PHRASE_AND "pull-ups; power-cycle")
+                         : LABAN_TEXT("bus,I2C transfer failed: " LABAN_PHRASE_CHECK " wires" LABAN_PHRASE_AND
+                                      "pull-ups"));
 }
 
 /** `badid,chip at 0x<address> has WHO_AM_I=0x<id>: <what then>`: the chip at the IMU's address. */
 LABAN_NOINLINE static void ImuBadId(LabanDevice *const device, const LabanLineType type, const char *const thenFlash) {
-    LABAN_DEVICE_PRINT(device, type, LABAN_TEXT("badid,chip at 0x%X has WHO_AM_I=0x%X: %S"),
+    LABAN_DEVICE_PRINT(device, type, LABAN_TEXT("badid,chip" LABAN_PHRASE_AT_0X "%X has WHO_AM_I=0x%X: %S"),
                        (unsigned)device->setup.imuAddress, (unsigned)device->setup.whoAmI, thenFlash);
 }
 
@@ -231,15 +234,17 @@ static void ImuFailed(LabanDevice *const device, const LabanSensorsStatus status
     const LabanSensorSetup *const setup = &device->setup;
     if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
-                         LABAN_TEXT("nompu," LABAN_PHRASE_MPU6050 " not answering at 0x68 or 0x69: check SDA=A4 SCL=A5 "
-                                    "VCC GND and AD0 low" LABAN_PHRASE_RETRY));
+                         LABAN_TEXT("nompu," LABAN_PHRASE_MPU6050 " not answering" LABAN_PHRASE_AT_0X "68 or 0x69: "
+                                    LABAN_PHRASE_CHECK " SDA=A4 SCL=A5 VCC GND" LABAN_PHRASE_AND "AD0 low"
+                                    LABAN_PHRASE_RETRY));
     } else if (status == LABAN_SENSORS_UNSUPPORTED) {
         ImuBadId(device, LABAN_LINE_ERR,
                  LABAN_TEXT("not an " LABAN_PHRASE_MPU6050 " (fit a GY-521)" LABAN_PHRASE_RETRY));
     } else if (status == LABAN_SENSORS_VERIFY) {
         LabanDevicePrintUnsigned(device, LABAN_LINE_ERR,
-                                 LABAN_TEXT("verify," LABAN_PHRASE_MPU6050 " register 0x%X reads 0x%X (written "
-                                            "0x%X): check wiring and power" LABAN_PHRASE_RETRY),
+                                 LABAN_TEXT("verify," LABAN_PHRASE_MPU6050 LABAN_PHRASE_REGISTER " 0x%X reads 0x%X "
+                                            "(written 0x%X): " LABAN_PHRASE_CHECK " wiring" LABAN_PHRASE_AND "power"
+                                            LABAN_PHRASE_RETRY),
                                  (unsigned)setup->verifyRegister, (unsigned)setup->verifyRead,
                                  (unsigned)setup->verifyWritten);
     } else {
@@ -267,8 +272,8 @@ static void StartMagnetometer(LabanDevice *const device) {
         if (status == LABAN_SENSORS_OK && !fresh) {
             setup->magChip = LABAN_MAG_HMC5883L_NO_RDY;
             LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                             LABAN_TEXT("mag,HMC5883L look-alike at 0x1E (DA5883?) without data-ready: read on a "
-                                        "75 Hz timer"));
+                             LABAN_TEXT("mag," LABAN_PHRASE_HMC5883L " look-alike" LABAN_PHRASE_AT_0X
+                                        "1E (DA5883?) without data-ready: read on a 75 Hz timer"));
         }
     }
     if (status == LABAN_SENSORS_OK) {
@@ -276,16 +281,18 @@ static void StartMagnetometer(LabanDevice *const device) {
     }
     if (setup->lookAlike == LABAN_LOOKALIKE_QMC5883P) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("mag,QMC5883P at 0x2C (other registers) not supported" LABAN_PHRASE_ROLL_PITCH));
+                         LABAN_TEXT("mag,QMC5883P" LABAN_PHRASE_AT_0X "2C (other" LABAN_PHRASE_REGISTER
+                                    "s) not supported" LABAN_PHRASE_ROLL_PITCH));
     } else if (setup->lookAlike == LABAN_LOOKALIKE_UNKNOWN_1E) {
         LabanDevicePrintUnsigned(device, LABAN_LINE_WARN,
-                                 LABAN_TEXT("badid,chip at 0x1E has ID 0x%X%X%X (not an HMC5883L's H43)"
-                                            LABAN_PHRASE_ROLL_PITCH),
+                                 LABAN_TEXT("badid,chip" LABAN_PHRASE_AT_0X "1E has ID 0x%X%X%X (not an "
+                                            LABAN_PHRASE_HMC5883L "'s H43)" LABAN_PHRASE_ROLL_PITCH),
                                  (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
     } else if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("nomag,no magnetometer at 0x1E or 0x0D nor behind a GY-87's " LABAN_PHRASE_MPU6050
-                                    LABAN_PHRASE_ROLL_PITCH "; check its SDA SCL and VCC"));
+                         LABAN_TEXT("nomag,no magnetometer" LABAN_PHRASE_AT_0X "1E or 0x0D nor behind a GY-87's "
+                                    LABAN_PHRASE_MPU6050 LABAN_PHRASE_ROLL_PITCH "; " LABAN_PHRASE_CHECK " its SDA SCL"
+                                    LABAN_PHRASE_AND "VCC"));
     } else {
         LabanDeviceBusMessage(device, LABAN_LINE_WARN);
     }
@@ -308,7 +315,8 @@ static bool StartSensors(LabanDevice *const device) {
         return false;
     }
     if (LabanMpu6050GetSupport(setup->imuChip) != LABAN_MPU6050_SUPPORT_FULL) {
-        ImuBadId(device, LABAN_LINE_WARN, LABAN_TEXT("used as an " LABAN_PHRASE_MPU6050 " (same registers)"));
+        ImuBadId(device, LABAN_LINE_WARN,
+                 LABAN_TEXT("used as an " LABAN_PHRASE_MPU6050 " (same" LABAN_PHRASE_REGISTER "s)"));
     }
     StartMagnetometer(device);
     LabanDeviceComputeScales(device);
@@ -328,15 +336,18 @@ static void LoadCalibration(LabanDevice *const device) {
     LabanDeviceFindShapes(device);
     switch (device->storeStatus) {
     case LABAN_CALSTORE_LOADED:
-        LABAN_DEVICE_SAY(device, LABAN_LINE_INFO, LABAN_TEXT("eeprom,calibration loaded"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_INFO,
+                         LABAN_TEXT(LABAN_PHRASE_EEPROM "," LABAN_PHRASE_CALIBRAT "ion loaded"));
         break;
     case LABAN_CALSTORE_EMPTY:
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("eeprom,no calibration stored: uncalibrated (laban calibrate)"));
+                         LABAN_TEXT(LABAN_PHRASE_EEPROM ",no " LABAN_PHRASE_CALIBRAT "ion stored: un"
+                                    LABAN_PHRASE_CALIBRAT "ed (laban " LABAN_PHRASE_CALIBRAT "e)"));
         break;
     default:
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("eeprom,stored calibration damaged or old: uncalibrated; upload it again"));
+                         LABAN_TEXT(LABAN_PHRASE_EEPROM ",stored " LABAN_PHRASE_CALIBRAT "ion damaged or old: un"
+                                    LABAN_PHRASE_CALIBRAT "ed; upload it again"));
         break;
     }
 }

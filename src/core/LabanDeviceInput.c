@@ -131,7 +131,7 @@ static void CommandHelp(LabanDevice *const device) {
                                             "OUT Hz (0: none)\0"
                                             "DECL degrees east\0"
                                             "CONF\0"
-                                            "CAL 2 flags 35 numbers checksum (ACK each 32)\0"
+                                            "CAL 2 flags 35 numbers " LABAN_PHRASE_CHECK "sum (ACK each 32)\0"
                                             "UNCAL\0";
     for (uint8_t index = 0; index < 7; index++) {
         LabanDevicePrintText(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index), 0);
@@ -176,7 +176,8 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
         CommandHelp(device);
         break;
     case LABAN_COMMAND_BAD_CHECKSUM:
-        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("checksum,checksum does not match: ignored"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
+                         LABAN_TEXT(LABAN_PHRASE_CHECK "sum," LABAN_PHRASE_CHECK "sum does not match: ignored"));
         break;
     default:
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,LBHELP lists them"));
@@ -186,8 +187,9 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
 
 /** Names of LabanCalTextError, in its order, for the ERR line. */
 static const char calTextErrors[] LABAN_FLASH =
-    "none\0start\0version\0flags\0number\0not finite\0field too long\0too few fields\0too many fields\0"
-    "bad character\0no checksum\0checksum\0out of range\0impossible matrix\0";
+    "none\0start\0version\0flags\0number\0not finite\0" LABAN_PHRASE_FIELD " too long\0too few " LABAN_PHRASE_FIELD
+    "s\0too many " LABAN_PHRASE_FIELD "s\0"
+    "bad character\0no " LABAN_PHRASE_CHECK "sum\0" LABAN_PHRASE_CHECK "sum\0out of range\0impossible matrix\0";
 
 /** Back to collecting commands. */
 LABAN_NOINLINE static void EndCalibration(LabanDevice *const device) {
@@ -220,7 +222,8 @@ static void CalibrationCharacter(LabanDevice *const device, const char character
         StartSave(device, SAVED_CALIBRATION); /* answered when stored */
         return;
     }
-    LabanDevicePrintText(device, LABAN_LINE_ERR, LABAN_TEXT("cal,refused (nothing changed): %S at field %u"),
+    LabanDevicePrintText(device, LABAN_LINE_ERR,
+                         LABAN_TEXT("cal,refused (nothing changed): %S at " LABAN_PHRASE_FIELD " %u"),
                          LabanTextListItem(calTextErrors, (uint8_t)LabanCalTextGetError(parser)),
                          (unsigned)LabanCalTextGetErrorField(parser));
     device->calibrationFailed = true;

@@ -16,7 +16,15 @@ static const char typeNames[] LABAN_FLASH = "HELLO\0CAP\0INFO\0WARN\0ERR\0OK\0AC
 /* The texts of LABAN_PHRASE_MPU6050 and the others (LabanLine.h), in their order. */
 static const char phrases[] LABAN_FLASH = "MPU6050\0"
                                           "; trying again every 2 s\0"
-                                          ": roll and pitch only\0";
+                                          ": roll and pitch only\0"
+                                          "check\0"
+                                          "calibrat\0"
+                                          " at 0x\0"
+                                          "HMC5883L\0"
+                                          " register\0"
+                                          "eeprom\0"
+                                          "field\0"
+                                          " and \0";
 
 static void Put(LabanLine *const line, const char character) {
     line->checksum ^= (uint8_t)character;

@@ -37,7 +37,15 @@ extern "C" {
 #define LABAN_PHRASE_MPU6050 "\x01"     /* "MPU6050" */
 #define LABAN_PHRASE_RETRY "\x02"       /* "; trying again every 2 s" */
 #define LABAN_PHRASE_ROLL_PITCH "\x03"  /* ": roll and pitch only" */
-#define LABAN_PHRASES 3u
+#define LABAN_PHRASE_CHECK "\x04"       /* "check" */
+#define LABAN_PHRASE_CALIBRAT "\x05"    /* "calibrat" (calibration, uncalibrated, calibrate) */
+#define LABAN_PHRASE_AT_0X "\x06"       /* " at 0x" */
+#define LABAN_PHRASE_HMC5883L "\x07"    /* "HMC5883L" */
+#define LABAN_PHRASE_REGISTER "\x08"    /* " register" */
+#define LABAN_PHRASE_EEPROM "\x09"      /* "eeprom" */
+#define LABAN_PHRASE_FIELD "\x0A"       /* "field" */
+#define LABAN_PHRASE_AND "\x0B"         /* " and " */
+#define LABAN_PHRASES 11u
 
 /** Line types (docs/protocol.md); LABAN_LINE_PLAIN has no frame. */
 typedef enum LABAN_ENUM {
