@@ -4,6 +4,7 @@
  */
 #include "LabanCalibration.h"
 #include "LabanConfig.h"
+#include "LabanVector.h"
 
 #include <string.h>
 
@@ -12,28 +13,22 @@ const LabanSensorCalibration LabanSensorCalibrationIdentity = {
     {{{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}},
 };
 
-/* One row of three floats: out = M · (in - offset), M of the given shape (a
- * LABAN_CALIBRATION_SHAPE_*): the full sums, or for a diagonal or identity matrix the
- * same sums without their terms of zero (x + y·0 is x) and, for the identity, the
- * products by one: the same numbers (but for the sign of a zero). Loops rather than the
- * unrolled LabanMatrix3MultiplyVector: the same operations in the same order (so the
- * same results), a third of the code on the AVR; by pointer, as the AVR passes structs
- * by value at a cost of their size in moves on every call. in and out may be the same. */
+/* out = M · (in - offset), M of the given shape (a LABAN_CALIBRATION_SHAPE_*): each row's
+ * dot product (LabanVectorDot: the same products and sums in the same order as
+ * LabanMatrix3MultiplyVector's, from a zero, so the same numbers but for the sign of a
+ * zero result), or for a diagonal or identity matrix the same without its terms of zero
+ * (x + y·0 is x) and, for the identity, the products by one. By pointer, as the AVR
+ * passes structs by value at a cost of their size in moves on every call; one function
+ * for the three shapes and LabanVector's loops: the least code on the AVR. */
 void LabanCalibrationApplyShape(const LabanSensorCalibration *const calibration, const uint8_t shape,
                                 const float *const in, float *const out) {
-    const float *const offset = &calibration->offset.x;
     float difference[3];
-    for (uint8_t axis = 0; axis < 3; axis++) {
-        difference[axis] = in[axis] - offset[axis];
-    }
+    LabanVectorSubtract(difference, in, &calibration->offset.x, 3);
     for (uint8_t row = 0; row < 3; row++) {
         const float *const m = calibration->matrix.m[row];
         float sum = difference[row];
         if (shape == LABAN_CALIBRATION_SHAPE_FULL) {
-            sum = m[0] * difference[0];
-            for (uint8_t column = 1; column < 3; column++) {
-                sum += m[column] * difference[column];
-            }
+            sum = LabanVectorDot(m, difference, 3);
         } else if (shape == LABAN_CALIBRATION_SHAPE_DIAGONAL) {
             sum = m[row] * sum;
         }

@@ -113,14 +113,14 @@ uint8_t LabanCalibrationShape(const LabanSensorCalibration *calibration);
  * LabanCalibrationApply of the scaled counts (but for the sign of a zero), without the
  * products a diagonal or identity matrix makes by 0 or 1: on the AVR a product costs
  * about 130 cycles, and a gyroscope calibrated for its bias alone needs none of the 9.
- * What the firmware does with each FIFO packet's gyroscope and accelerometer.
  */
 void LabanCalibrationApplyCounts(const LabanSensorCalibration *calibration, uint8_t shape, const int16_t *counts,
                                  float scale, float *out);
 
 /** One reading in the calibration's frame, out[3] = matrix · (in[3] - offset), for a
  *  matrix of the given shape (LabanCalibrationShape; LABAN_CALIBRATION_SHAPE_FULL for any
- *  matrix): LabanCalibrationApplyCounts after its counts are scaled. `out` may be `in`. */
+ *  matrix): LabanCalibrationApplyCounts after its counts are scaled. `out` may be `in`.
+ *  What the firmware does with each sample's three readings. */
 void LabanCalibrationApplyShape(const LabanSensorCalibration *calibration, uint8_t shape, const float *in,
                                 float *out);
 

@@ -307,7 +307,7 @@ def test_c_header_compiles_and_corrects_as_python_does(tmp_path):
     core = ROOT / "src" / "core"
     subprocess.run(
         ["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", f"-I{core}", f"-I{tmp_path}", str(program),
-         str(core / "LabanCalibration.c"), "-lm", "-o", str(binary)],
+         str(core / "LabanCalibration.c"), str(core / "LabanVector.c"), "-lm", "-o", str(binary)],
         check=True,
     )  # fmt: skip
     values = np.array(subprocess.run([str(binary)], capture_output=True, text=True, check=True).stdout.split(), float)
