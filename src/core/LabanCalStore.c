@@ -21,6 +21,7 @@
 #define OFFSET_FLOATS 5u
 #define OFFSET_CRC (LABAN_CALSTORE_SLOT_SIZE - 2u) /* 157 */
 
+/* A slot holds a record from SLOT_RECORD on (Scan). */
 typedef enum { SLOT_BLANK, SLOT_DAMAGED, SLOT_RECORD, SLOT_OTHER_FORMAT } SlotState;
 
 uint16_t LabanCalStoreCrc16(uint16_t crc, const uint8_t byte) {
@@ -79,24 +80,26 @@ static SlotState ReadSlot(const LabanCalStore *const store, const uint8_t slot, 
 /* Finds the record in use (store->current, ->sequence) and says what it is. */
 static LabanCalStoreReport Scan(LabanCalStore *const store) {
     LabanCalStoreReport report = {LABAN_CALSTORE_EMPTY, 0, 0};
-    SlotState states[2];
-    uint16_t sequences[2] = {0, 0};
+    bool blank = true;   /* both slots blank */
+    bool loaded = false; /* the newest record is of this format */
     store->current = SLOT_NONE;
     store->sequence = 0;
     for (uint8_t slot = 0; slot < 2; slot++) {
-        states[slot] = ReadSlot(store, slot, &sequences[slot]);
-        const bool record = states[slot] == SLOT_RECORD || states[slot] == SLOT_OTHER_FORMAT;
-        if (record && (store->current == SLOT_NONE || Newer(sequences[slot], store->sequence))) {
+        uint16_t sequence = 0;
+        const SlotState state = ReadSlot(store, slot, &sequence);
+        blank = blank && state == SLOT_BLANK;
+        /* a record (of this format or another) */
+        if (state >= SLOT_RECORD && (store->current == SLOT_NONE || Newer(sequence, store->sequence))) {
             store->current = slot;
-            store->sequence = sequences[slot];
+            store->sequence = sequence;
+            loaded = state == SLOT_RECORD;
         }
     }
     if (store->current != SLOT_NONE) {
-        report.status =
-            states[store->current] == SLOT_RECORD ? LABAN_CALSTORE_LOADED : LABAN_CALSTORE_VERSION_UNKNOWN;
+        report.status = loaded ? LABAN_CALSTORE_LOADED : LABAN_CALSTORE_VERSION_UNKNOWN;
         report.slot = store->current;
         report.sequence = store->sequence;
-    } else if (states[0] != SLOT_BLANK || states[1] != SLOT_BLANK) {
+    } else if (!blank) {
         report.status = LABAN_CALSTORE_CORRUPT;
     }
     return report;

@@ -87,7 +87,7 @@ float LabanDeviceSampleRate(const LabanDevice *const device) {
     return LabanMpu6050SampleRate(device->settings.imu.dlpf, device->settings.imu.sampleRateDivider);
 }
 
-float LabanDeviceOutputRate(const LabanDevice *const device) {
+LABAN_NOINLINE float LabanDeviceOutputRate(const LabanDevice *const device) {
     return device->outDivider == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)device->outDivider;
 }
 
@@ -102,6 +102,7 @@ void LabanDeviceComputeScales(LabanDevice *const device) {
     device->gyroScale = LabanMpu6050GyroScale(device->settings.imu.gyroRange);
     device->magScale = LabanSensorsMagnetometerScale(&device->setup, &device->settings.hmc, &device->settings.qmc);
     device->dt = 1.0f / LabanDeviceSampleRate(device);
+    LabanDeviceSetOutputRate(device, device->settings.outputRate);
 }
 
 void LabanDeviceFindShapes(LabanDevice *const device) {
@@ -320,7 +321,6 @@ static bool StartSensors(LabanDevice *const device) {
     }
     StartMagnetometer(device);
     LabanDeviceComputeScales(device);
-    LabanDeviceSetOutputRate(device, device->settings.outputRate);
     StartFilter(device);
     LabanSensorsResetFifo(&io->i2c, setup);
     const uint32_t now = LabanDeviceNow(device);

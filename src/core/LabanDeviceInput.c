@@ -98,7 +98,6 @@ static void CommandRate(LabanDevice *const device, const LabanCommand *const com
     }
     device->settings.imu.sampleRateDivider = divider;
     LabanDeviceComputeScales(device);
-    LabanDeviceSetOutputRate(device, device->settings.outputRate);
     device->lastDrain = LabanDeviceNow(device);
     LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("rate,%.1f"), LabanDeviceSampleRate(device));
 }

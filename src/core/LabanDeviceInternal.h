@@ -49,7 +49,8 @@ void LabanDeviceUpdateDeclination(LabanDevice *device);
 
 /** Finds the shapes of the calibration's matrices after it changed (LabanCalibrationShape). */
 void LabanDeviceFindShapes(LabanDevice *device);
-/** Recomputes the count scales and dt after a settings change. */
+/** Recomputes the count scales, dt and the output divider (for settings.outputRate)
+ *  after a settings change. */
 void LabanDeviceComputeScales(LabanDevice *device);
 
 /** The CAP line. */
