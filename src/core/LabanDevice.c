@@ -477,18 +477,19 @@ LABAN_NOINLINE static void MotionCalLine(LabanDevice *const device, const uint8_
 }
 
 /** Counts times a scale, per axis, into out[3]; with `axes` (a LabanAxisMap's), axis i
- *  of out from count |axes[i]| - 1, negated when axes[i] < 0 (the scale negated: the
+ *  of out from count |axes[i]| - 1, negated when axes[i] < 0 (the count negated: the
  *  same float as the product negated), as LabanAxisMapToBody puts it. */
 static void ScaleCounts(const int16_t *const counts, const float scale, const int8_t *const axes, float *const out) {
     for (uint8_t axis = 0; axis < 3; axis++) {
-        uint8_t from = axis;
-        float factor = scale;
+        int32_t count = counts[axis];
         if (axes != NULL) {
             const int8_t a = axes[axis];
-            from = (uint8_t)((a < 0 ? -a : a) - 1);
-            factor = a < 0 ? -scale : scale;
+            count = counts[(a < 0 ? -a : a) - 1];
+            if (a < 0) {
+                count = -count;
+            }
         }
-        out[axis] = (float)counts[from] * factor;
+        out[axis] = (float)count * scale;
     }
 }
 

@@ -67,18 +67,19 @@ LabanSensorsStatus LabanSensorsFindImu(const LabanI2c *const i2c, LabanSensorSet
     return Write(i2c, setup, setup->imuAddress, LABAN_MPU6050_REGISTER_PWR_MGMT_1, MPU_RESET);
 }
 
-/** Reads `length` registers from `reg` and compares them with `expected`. */
+/** Reads `length` consecutive registers from the first of `writes` and compares them
+ *  with the values written there. */
 static LabanSensorsStatus Verify(const LabanI2c *const i2c, LabanSensorSetup *const setup, const uint8_t address,
-                                 const uint8_t reg, const uint8_t *const expected, const uint8_t length) {
+                                 const LabanRegisterWrite *const writes, const uint8_t length) {
     uint8_t read[4];
-    const LabanSensorsStatus status = Read(i2c, setup, address, reg, read, length);
+    const LabanSensorsStatus status = Read(i2c, setup, address, writes[0].reg, read, length);
     if (status != LABAN_SENSORS_OK) {
         return status;
     }
-    for (size_t index = 0; index < length; index++) {
-        if (read[index] != expected[index]) {
-            setup->verifyRegister = (uint8_t)(reg + index);
-            setup->verifyWritten = expected[index];
+    for (uint8_t index = 0; index < length; index++) {
+        if (read[index] != writes[index].value) {
+            setup->verifyRegister = writes[index].reg;
+            setup->verifyWritten = writes[index].value;
             setup->verifyRead = read[index];
             return LABAN_SENSORS_VERIFY;
         }
@@ -102,8 +103,7 @@ LABAN_NOINLINE LabanSensorsStatus LabanSensorsConfigureImu(const LabanI2c *const
     }
     /* SMPLRT_DIV, CONFIG, GYRO_CONFIG, ACCEL_CONFIG are consecutive registers, written
      * in that order by the sequence (writes 1..4). */
-    const uint8_t expected[4] = {writes[1].value, writes[2].value, writes[3].value, writes[4].value};
-    status = Verify(i2c, setup, setup->imuAddress, LABAN_MPU6050_REGISTER_SMPLRT_DIV, expected, 4);
+    status = Verify(i2c, setup, setup->imuAddress, &writes[1], 4);
     return status != LABAN_SENSORS_OK ? status : LabanSensorsResetFifo(i2c, setup);
 }
 
