@@ -15,6 +15,7 @@
 #include "LabanText.h"
 #include "LabanMath.h"
 #include "LabanQuaternion.h"
+#include "LabanRegister.h"
 #include "LabanVersion.h"
 
 #define MICROS_PER_SECOND 1000000UL
@@ -410,7 +411,6 @@ LABAN_NOINLINE static void BeginSampleLine(LabanDevice *const device, const Laba
 }
 
 LABAN_NOINLINE static void RawLine(LabanDevice *const device, const uint8_t *const packet, const bool withField) {
-    const LabanMpu6050Raw raw = LabanMpu6050ParseBurst(packet);
     /* One field at a time, not one LabanLineAppend of ten numbers: raw mode's stack is the
      * deepest of the loop and on the Uno it ran into the statics (Wire's vtable). */
     LabanLine *const line = &device->line;
@@ -418,8 +418,8 @@ LABAN_NOINLINE static void RawLine(LabanDevice *const device, const uint8_t *con
     for (uint8_t index = 0; index < 10; index++) {
         LabanLineField(line);
         if (index < 7) {
-            const int16_t count = index < 3 ? raw.accel[index] : index == 3 ? raw.temperature : raw.gyro[index - 4];
-            LabanLinePutInteger(line, count);
+            /* the packet's seven counts in the line's order: accelerometer, temperature, gyroscope */
+            LabanLinePutInteger(line, LabanRegisterBigEndianInt16(&packet[2u * index]));
         } else if (withField) {
             LabanLinePutInteger(line, device->magCounts[index - 7]);
         }
@@ -557,9 +557,7 @@ static void ServeMagnetometer(LabanDevice *const device, const uint32_t now) {
     }
     bool fresh = false;
     int16_t last[3];
-    for (uint8_t axis = 0; axis < 3; axis++) {
-        last[axis] = device->magCounts[axis];
-    }
+    memcpy(last, device->magCounts, sizeof last);
     if (LabanSensorsReadMagnetometer(&device->io->i2c, &device->setup, device->magCounts, &fresh,
                                      &device->magValid) != LABAN_SENSORS_OK) {
         BusError(device);
@@ -567,11 +565,7 @@ static void ServeMagnetometer(LabanDevice *const device, const uint32_t now) {
     }
     /* The HMC5883L's RDY stays set after its data are read, until the next measurement
      * enters: asked early, it gives the last reading again. */
-    bool same = chip == LABAN_MAG_HMC5883L;
-    for (uint8_t axis = 0; axis < 3; axis++) {
-        same = same && last[axis] == device->magCounts[axis];
-    }
-    if (!fresh || same) {
+    if (!fresh || (chip == LABAN_MAG_HMC5883L && memcmp(last, device->magCounts, sizeof last) == 0)) {
         return; /* asked early: again at the next poll */
     }
     device->magFresh = true;
