@@ -38,49 +38,12 @@ LabanResetCause ResetCause() {
 
 }  // namespace
 
-/* Arduino's Serial through the port's functions, the HardwareSerial their context:
- * referenced only by the constructors that take one, so that a sketch on
- * LabanAvrUart.h links none of HardwareSerial's code. */
-namespace {
-
-void HardwareOpen(void *const context, const uint32_t baud) {
-    static_cast<HardwareSerial *>(context)->begin(baud);
-}
-
-void HardwareWrite(void *const context, const char character) {
-    static_cast<HardwareSerial *>(context)->write(static_cast<uint8_t>(character));
-}
-
-uint8_t HardwareWritable(void *const context) {
-    const int room = static_cast<HardwareSerial *>(context)->availableForWrite();
-    return static_cast<uint8_t>(room > 255 ? 255 : room);
-}
-
-int16_t HardwareRead(void *const context) {
-    return static_cast<int16_t>(static_cast<HardwareSerial *>(context)->read());
-}
-
-}  // namespace
-
-LabanSerialPort LabanBoard::HardwarePort(HardwareSerial &serial) {
-    const LabanSerialPort port = {HardwareOpen, HardwareWrite, HardwareWritable, HardwareRead, &serial};
-    return port;
-}
-
 LabanBoard::LabanBoard(const LabanSerialPort &port) : ownBus_(true) {
     Attach(LabanAvrTwiTransport(), port);
 }
 
-LabanBoard::LabanBoard(HardwareSerial &serial) : ownBus_(true) {
-    Attach(LabanAvrTwiTransport(), HardwarePort(serial));
-}
-
 LabanBoard::LabanBoard(const LabanI2c &i2c, const LabanSerialPort &port) : ownBus_(false) {
     Attach(i2c, port);
-}
-
-LabanBoard::LabanBoard(const LabanI2c &i2c, HardwareSerial &serial) : ownBus_(false) {
-    Attach(i2c, HardwarePort(serial));
 }
 
 void LabanBoard::Attach(const LabanI2c &i2c, const LabanSerialPort &port) {

@@ -78,7 +78,10 @@ private:
     static bool EepromReady(void *context);
     static uint32_t Micros(void *context);
     static void Delay(void *context, uint16_t milliseconds);
-    /** Arduino's Serial as a LabanSerialPort (context: the HardwareSerial). */
+    /** Arduino's Serial as a LabanSerialPort (context: the HardwareSerial). Inline, as
+     *  the constructors that take one: only a sketch that passes Serial links
+     *  HardwareSerial's code (a sketch on LabanAvrUart.h none of it, not even its
+     *  serialEventRun). */
     static LabanSerialPort HardwarePort(HardwareSerial &serial);
 
     void Attach(const LabanI2c &i2c, const LabanSerialPort &port);
@@ -88,5 +91,37 @@ private:
     LabanDeviceIo io_;
     LabanDevice device_;
 };
+
+/* Arduino's Serial through the port's functions, the HardwareSerial their context. */
+namespace LabanBoardHardware {
+
+inline void Open(void *const context, const uint32_t baud) {
+    static_cast<HardwareSerial *>(context)->begin(baud);
+}
+
+inline void Write(void *const context, const char character) {
+    static_cast<HardwareSerial *>(context)->write(static_cast<uint8_t>(character));
+}
+
+inline uint8_t Writable(void *const context) {
+    const int room = static_cast<HardwareSerial *>(context)->availableForWrite();
+    return static_cast<uint8_t>(room > 255 ? 255 : room);
+}
+
+inline int16_t Read(void *const context) {
+    return static_cast<int16_t>(static_cast<HardwareSerial *>(context)->read());
+}
+
+}  // namespace LabanBoardHardware
+
+inline LabanSerialPort LabanBoard::HardwarePort(HardwareSerial &serial) {
+    const LabanSerialPort port = {LabanBoardHardware::Open, LabanBoardHardware::Write, LabanBoardHardware::Writable,
+                                  LabanBoardHardware::Read, &serial};
+    return port;
+}
+
+inline LabanBoard::LabanBoard(HardwareSerial &serial) : LabanBoard(HardwarePort(serial)) {}
+
+inline LabanBoard::LabanBoard(const LabanI2c &i2c, HardwareSerial &serial) : LabanBoard(i2c, HardwarePort(serial)) {}
 
 #endif

@@ -82,6 +82,12 @@ def test_a_sketch_on_arduino_serial_builds_boots_and_answers(tmp_path: Path) -> 
 def test_the_examples_link_no_hardware_serial() -> None:
     require_built()
     assert "HardwareSerial" not in symbols(FIRMWARE)
+    # not even HardwareSerial.cpp's serialEventRun (main's weak reference stays undefined):
+    # nothing the examples link refers to Serial
+    defined = subprocess.run(
+        ["avr-nm", "-C", "--defined-only", str(FIRMWARE)], capture_output=True, text=True, check=True
+    ).stdout
+    assert "serialEventRun" not in defined
 
 
 def test_the_own_port_and_serial_in_one_sketch_fail_to_link_as_the_header_says(tmp_path: Path) -> None:
