@@ -19,6 +19,7 @@
  * counts: [ATT characters, RAW characters, 0, 0].
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "LabanBenchEstimator.h"
@@ -107,12 +108,6 @@ static void PutBigEndian(uint8_t *const bytes, const int16_t value) {
     bytes[1] = (uint8_t)value;
 }
 
-static void ScaleCounts(const int16_t *const counts, const float scale, float *const out) {
-    for (uint8_t axis = 0; axis < 3; axis++) {
-        out[axis] = (float)counts[axis] * scale;
-    }
-}
-
 void LabanBenchEstimatorUpdate(const float *const input) {
     /* Not timed: the bytes the chips would send. */
     uint8_t packet[LABAN_MPU6050_BURST_LENGTH];
@@ -134,9 +129,9 @@ void LabanBenchEstimatorUpdate(const float *const input) {
     LABAN_STAGE(STAGE_DECODE);
     const LabanMpu6050Raw raw = LabanMpu6050ParseBurst(packet);
     LabanVector3 readings[3];
-    ScaleCounts(raw.gyro, gyroScale, &readings[0].x);
+    LabanAxisMapScaleCounts(NULL, raw.gyro, gyroScale, &readings[0].x);
     LabanCalibrationApplyShape(&calibration.gyroscope, gyroShape, &readings[0].x, &readings[0].x);
-    ScaleCounts(raw.accel, accelScale, &readings[1].x);
+    LabanAxisMapScaleCounts(NULL, raw.accel, accelScale, &readings[1].x);
     LabanCalibrationApplyShape(&calibration.accelerometer, accelShape, &readings[1].x, &readings[1].x);
     readings[2] = LabanVector3Make(NAN, NAN, NAN);
     int16_t magCounts[3] = {0, 0, 0};
@@ -150,7 +145,7 @@ void LabanBenchEstimatorUpdate(const float *const input) {
             }
         }
         if (valid) {
-            ScaleCounts(magCounts, magScale, &readings[2].x); /* the device's, with the axis map */
+            LabanAxisMapScaleCounts(&LabanAxisMapIdentity, magCounts, magScale, &readings[2].x);
             LabanCalibrationApplyShape(&calibration.magnetometer, LABAN_CALIBRATION_SHAPE_FULL, &readings[2].x,
                                        &readings[2].x);
         }

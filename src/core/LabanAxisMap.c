@@ -74,3 +74,18 @@ void LabanAxisMapToSensorMany(const LabanAxisMap *const map, const float *const 
         LabanVector3ToRow(sensor, index, LabanAxisMapToSensor(map, LabanVector3FromRow(body, index)));
     }
 }
+
+void LabanAxisMapScaleCounts(const LabanAxisMap *const map, const int16_t *const counts, const float scale,
+                             float *const body) {
+    for (uint8_t i = 0; i < 3; i++) {
+        int32_t count = counts[i];
+        if (map != NULL) {
+            const int8_t a = map->axis[i];
+            count = counts[(a < 0 ? -a : a) - 1];
+            if (a < 0) {
+                count = -count; /* in 32 bits: -(-32768) too */
+            }
+        }
+        body[i] = (float)count * scale;
+    }
+}

@@ -383,12 +383,10 @@ void LabanDeviceBegin(LabanDevice *const device, const LabanDeviceIo *const io,
 
 /* --- sampling --------------------------------------------------------------------- */
 
-static void ScaleCounts(const int16_t *counts, float scale, const int8_t *axes, float *out);
-
 /** The last magnetometer reading in the body frame, µT, uncalibrated, into field[3]
  *  (by pointer: a LabanVector3 returned costs its copy on the AVR). */
 static void FieldInBody(const LabanDevice *const device, float *const field) {
-    ScaleCounts(device->magCounts, device->magScale, device->settings.magAxes.axis, field);
+    LabanAxisMapScaleCounts(&device->settings.magAxes, device->magCounts, device->magScale, field);
 }
 
 /** Whether the transmit buffer has `room` for a streamed line to start now; counts it late otherwise. */
@@ -461,8 +459,8 @@ LABAN_NOINLINE static void AttitudeLine(LabanDevice *const device) {
 LABAN_NOINLINE static void MotionCalLine(LabanDevice *const device, const uint8_t *const packet) {
     const LabanMpu6050Raw raw = LabanMpu6050ParseBurst(packet);
     float values[9];
-    ScaleCounts(raw.accel, 8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale, NULL, &values[0]);
-    ScaleCounts(raw.gyro, 16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale, NULL, &values[3]);
+    LabanAxisMapScaleCounts(NULL, raw.accel, 8192.0f / LABAN_STANDARD_GRAVITY * device->accelScale, &values[0]);
+    LabanAxisMapScaleCounts(NULL, raw.gyro, 16.0f / LABAN_RADIANS_PER_DEGREE * device->gyroScale, &values[3]);
     FieldInBody(device, &values[6]); /* zero without a magnetometer (scale 0) */
     LabanLine *const line = &device->line;
     LabanLineBegin(line, LABAN_LINE_PLAIN);
@@ -476,23 +474,6 @@ LABAN_NOINLINE static void MotionCalLine(LabanDevice *const device, const uint8_
     LabanLineEnd(line);
 }
 
-/** Counts times a scale, per axis, into out[3]; with `axes` (a LabanAxisMap's), axis i
- *  of out from count |axes[i]| - 1, negated when axes[i] < 0 (the count negated: the
- *  same float as the product negated), as LabanAxisMapToBody puts it. */
-static void ScaleCounts(const int16_t *const counts, const float scale, const int8_t *const axes, float *const out) {
-    for (uint8_t axis = 0; axis < 3; axis++) {
-        int32_t count = counts[axis];
-        if (axes != NULL) {
-            const int8_t a = axes[axis];
-            count = counts[(a < 0 ? -a : a) - 1];
-            if (a < 0) {
-                count = -count;
-            }
-        }
-        out[axis] = (float)count * scale;
-    }
-}
-
 /** A FIFO packet's gyroscope and accelerometer, and the magnetometer's reading when a
  *  new one is waiting, calibrated in the body frame into readings[3] (the field NaN
  *  without one); whether a new reading was waiting. Out of line, so that the packet's
@@ -501,9 +482,9 @@ LABAN_NOINLINE static bool CalibratedReadings(LabanDevice *const device, const u
                                               LabanVector3 *const readings) {
     const LabanCalibrationSet *const calibration = &device->calibration;
     const LabanMpu6050Raw raw = LabanMpu6050ParseBurst(packet);
-    ScaleCounts(raw.gyro, device->gyroScale, NULL, &readings[0].x);
+    LabanAxisMapScaleCounts(NULL, raw.gyro, device->gyroScale, &readings[0].x);
     LabanCalibrationApplyShape(&calibration->gyroscope, device->gyroShape, &readings[0].x, &readings[0].x);
-    ScaleCounts(raw.accel, device->accelScale, NULL, &readings[1].x);
+    LabanAxisMapScaleCounts(NULL, raw.accel, device->accelScale, &readings[1].x);
     LabanCalibrationApplyShape(&calibration->accelerometer, device->accelShape, &readings[1].x, &readings[1].x);
     const bool withField = device->magFresh;
     if (withField && device->magValid) {

@@ -1,5 +1,7 @@
 /* Normal gravity against the WGS 84 values of NIMA TR8350.2, the field vector
  * against its definition, axis maps and calibration application. */
+#include <string.h>
+
 #include "LabanAxisMap.h"
 #include "LabanCalibration.h"
 #include "LabanEarth.h"
@@ -46,6 +48,31 @@ static void TestAxisMap(void) {
     CHECK(rows[0] == -3 && rows[1] == 1 && rows[2] == -2 && rows[3] == -6 && rows[4] == -4 && rows[5] == -5);
     LabanAxisMapToSensorMany(&flip, rows, 2, rows);
     CHECK(rows[0] == 1 && rows[4] == 5 && rows[5] == 6);
+    /* LabanAxisMapScaleCounts: LabanAxisMapToBody of the scaled counts, bit for bit, for
+     * every signed permutation, the counts' extremes included; without a map as they are */
+    const int16_t counts[3] = {-32768, 32767, -1234};
+    const float scale = 0.0917431f;
+    int tried = 0;
+    for (int p = 0; p < 6; p++) {
+        static const int8_t orders[6][3] = {{1, 2, 3}, {1, 3, 2}, {2, 1, 3}, {2, 3, 1}, {3, 1, 2}, {3, 2, 1}};
+        for (int signs = 0; signs < 8; signs++) {
+            LabanAxisMap map;
+            for (int i = 0; i < 3; i++) {
+                map.axis[i] = (int8_t)((signs >> i) & 1 ? -orders[p][i] : orders[p][i]);
+            }
+            const LabanVector3 expected = LabanAxisMapToBody(
+                &map, LabanVector3Make((float)counts[0] * scale, (float)counts[1] * scale, (float)counts[2] * scale));
+            float got[3];
+            LabanAxisMapScaleCounts(&map, counts, scale, got);
+            CHECK(memcmp(got, &expected.x, sizeof got) == 0);
+            tried++;
+        }
+    }
+    CHECK(tried == 48);
+    float plain[3];
+    LabanAxisMapScaleCounts(NULL, counts, scale, plain);
+    CHECK(plain[0] == (float)counts[0] * scale && plain[1] == (float)counts[1] * scale &&
+          plain[2] == (float)counts[2] * scale);
 }
 
 static void TestCalibration(void) {
