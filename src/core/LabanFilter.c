@@ -28,8 +28,7 @@ const LabanFilterSettings LabanFilterDefaultSettings = LABAN_FILTER_DEFAULTS;
 #define HEADING_WARM_UP 1.0f
 /** Smoothing of the field's magnitude and dip before they are judged, s. */
 #define INDICATOR_TIME_CONSTANT 0.3f
-/** Smallest bias uncertainty a rest gives, rad/s (0.02 °/s: the rest's averaging of the MPU6050's noise). */
-#define REST_BIAS_UNCERTAINTY (0.02f * LABAN_RADIANS_PER_DEGREE)
+
 /** The gyroscope's noise per sample, rad/s (0.1 °/s: the MPU6050 at its 188 Hz bandwidth). */
 #define REST_GYRO_NOISE (0.1f * LABAN_RADIANS_PER_DEGREE)
 
@@ -320,14 +319,14 @@ static void FinishBlock(LabanFilter *const filter) {
 
     LABAN_STAGE(LABAN_STAGE_BIAS);
     if (half->still) {
-        const float k = LabanLevelSteadyGain(dt, c->restBiasRate);
+        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / filter->block.samples.count;
+        const float steady = LabanLevelSteadyGain(dt, c->restBiasRate);
+        const float optimal = filter->biasVariance / (filter->biasVariance + noise);
+        const float k = optimal > steady ? optimal : steady;
         LabanVectorAxpy(filter->bias, k, rate, 3); /* k·(gyro - bias): the same bits as a blend */
         /* The estimate's variance as the low-pass filter carries it: the old error fades
-         * as (1 - k)², the block mean's noise adds k²·σ²/n; never below the rest's floor. */
-        const float floor = REST_BIAS_UNCERTAINTY * REST_BIAS_UNCERTAINTY;
-        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / filter->block.samples.count;
-        const float next = (1.0f - k) * (1.0f - k) * filter->biasVariance + k * k * noise;
-        filter->biasVariance = next > floor ? next : floor;
+         * as (1 - k)², the block mean's noise adds k²·σ²/n. */
+        filter->biasVariance = (1.0f - k) * (1.0f - k) * filter->biasVariance + k * k * noise;
     } else if (dt > 0.0f) {
         LabanVectorAddScalar(&filter->biasVariance, c->biasWalk2 * dt);
         if (!(filter->biasVariance < c->biasVariance0)) {

@@ -111,7 +111,11 @@ typedef struct {
      * (its drift is then mostly the push's). Default: 1 m/s².
      */
     float biasPushScale;
-    /** Time constant with which the bias follows the gyroscope at rest, s. Default: 2 s. */
+    /**
+     * Time constant with which the bias follows the gyroscope at rest, s; while the bias
+     * is less certain than a block's mean, the Kalman gain P/(P + σ²/n) is used instead
+     * (a rest's first blocks are averaged as they come). Default: 2 s.
+     */
     float restBiasTimeConstant;
     /**
      * Time between corrections, s: the slow path runs once this much time has been

@@ -134,19 +134,26 @@ def test_magnetic_disturbance_heading_holds_and_recovers():
         assert np.nanmax(heading[after]) < 1.0, event
 
 
-def test_gyro_offset_is_learned_at_rest():
-    """A board held still with a 2 °/s gyro offset: laban's bias estimate finds it: the
-    rest is detected within 2.5 s and the bias followed with restBiasTimeConstant (2 s),
-    so by the end of the first 8 s hold at least 93 % of it is learned."""
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_gyro_offset_is_learned_at_rest(seed):
+    """A fresh board, its gyro uncalibrated: offsets as the twin draws them (N(0, 5 °/s)
+    per axis, the MPU6050's zero-rate spread; here 3-10 °/s), held still. The rest is
+    detected within 2.5 s and its first block's mean is the bias, as the Kalman gain
+    P/(P + σ²/n) says when the bias is uncertain: within 0.05 °/s 1.5 s after the rest is
+    declared (a gain fixed at restBiasTimeConstant's, 2 s, had 37 % of it left), and
+    the uncertainty laban reports covers the error left."""
+    rng = np.random.default_rng(100 + seed)
+    offset = np.radians(np.clip(rng.normal(0.0, 5.0, 3), -20.0, 20.0))
     errors_ = twin.ImuErrors.ideal()
-    offset = np.radians([2.0, -1.5, 0.7])
     board = twin.ImuErrors(**{**errors_.__dict__, "gyro_bias": offset})
-    sim = twin.simulate("static", 30.0, RATE, 2, imu_errors=board, magnetometer_errors=twin.MagnetometerErrors.ideal())
+    sim = twin.simulate("static", 30.0, RATE, seed, imu_errors=board, magnetometer_errors=twin.MagnetometerErrors.ideal())
     f = LabanFilter(LabanFilterSettings(declination=float(sim.log.meta["declination_deg"])))
-    hold = slice(0, int(7.9 * RATE))
+    hold = slice(0, int(4.0 * RATE))
     f.run(sim.log.gyr[hold], sim.log.acc[hold], sim.log.mag[hold], 1 / RATE)
     assert f.diagnostics.still
-    np.testing.assert_allclose(np.degrees(f.diagnostics.gyro_bias), np.degrees(offset), rtol=0.07)
+    error = np.abs(np.degrees(f.diagnostics.gyro_bias) - np.degrees(offset))
+    assert np.max(error) < 0.05, (np.degrees(offset), error)
+    assert np.max(error) < 3.0 * f.diagnostics.bias_uncertainty + 0.005
 
 
 def test_wrong_start_converges():
