@@ -29,6 +29,10 @@ const LabanFilterSettings LabanFilterDefaultSettings = LABAN_FILTER_DEFAULTS;
 /** Smoothing of the field's magnitude and dip before they are judged, s. */
 #define INDICATOR_TIME_CONSTANT 0.3f
 
+/** Time constant of the inclination at rest, s: the accelerometer then reads gravity and its
+ * noise alone (0.6° a sample at 200 Hz, 0.04° over a second), and the rest detector has
+ * seen a second of quiet (its minimumDuration) before it says so. */
+#define REST_ACCEL_TIME_CONSTANT 1.0f
 /** The gyroscope's noise per sample, rad/s (0.1 °/s: the MPU6050 at its 188 Hz bandwidth). */
 #define REST_GYRO_NOISE (0.1f * LABAN_RADIANS_PER_DEGREE)
 
@@ -109,7 +113,10 @@ static void CorrectInclination(LabanFilter *const filter, const float *const acc
                                float *const drift) {
     /* drift: float[2], the change's (x, y); its z is 0. At start-up the blocks are
      * averaged by their samples (a block of n weighs n), as single readings would be. */
-    const float rate = filter->coefficients.accelStageRate;
+    /* Each stage has half the time constant; at rest the shorter of the two. */
+    const float motionRate = filter->coefficients.accelStageRate;
+    const float restRate = 2.0f / REST_ACCEL_TIME_CONSTANT;
+    const float rate = filter->half.still && restRate > motionRate ? restRate : motionRate; /* the last block's verdict */
     const float samples = filter->block.samples.count;
     float *const first = filter->accelStage[0];
     float *const second = filter->accelStage[1];

@@ -66,7 +66,9 @@ typedef struct {
      * Time constant of the accelerometer's low-pass filter in the inertial frame, s
      * (each of its two stages has half). Short: the gyroscope's drift is corrected
      * quickly, but linear accelerations leak into the tilt (a push of Δv tilts it by
-     * about Δv/(g·τ)); long: the tilt rides on the gyroscope. Default: 4 s.
+     * about Δv/(g·τ)); long: the tilt rides on the gyroscope. At rest the tilt
+     * follows with 1 s instead when that is shorter (the accelerometer then reads gravity
+     * alone). Default: 4 s.
      */
     float accelTimeConstant;
     /**

@@ -24,7 +24,7 @@ BUDGET = avr_bench.BUDGET
 #: docs/avr.md and the firmware's size work, 11,121 B after the third pass there; then
 #: +48 B for the fifth-order strapdown step and +36 B for the settings' tables moved from
 #: SRAM to flash, 40 B of SRAM less), rounded up.
-FLASH_CEILING = 11_250
+FLASH_CEILING = 11_300
 
 
 @pytest.fixture(scope="module", params=avr_bench.BENCH_RATES_HZ, ids=lambda rate: f"{rate:g}Hz")

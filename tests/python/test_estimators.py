@@ -141,7 +141,8 @@ def test_gyro_offset_is_learned_at_rest(seed):
     detected within 2.5 s and its first block's mean is the bias, as the Kalman gain
     P/(P + σ²/n) says when the bias is uncertain: within 0.05 °/s 1.5 s after the rest is
     declared (a gain fixed at restBiasTimeConstant's, 2 s, had 37 % of it left), and
-    the uncertainty laban reports covers the error left."""
+    the uncertainty laban reports covers the error left; the tilt the offset caused before
+    the rest is levelled within the hold."""
     rng = np.random.default_rng(100 + seed)
     offset = np.radians(np.clip(rng.normal(0.0, 5.0, 3), -20.0, 20.0))
     errors_ = twin.ImuErrors.ideal()
@@ -154,6 +155,14 @@ def test_gyro_offset_is_learned_at_rest(seed):
     error = np.abs(np.degrees(f.diagnostics.gyro_bias) - np.degrees(offset))
     assert np.max(error) < 0.05, (np.degrees(offset), error)
     assert np.max(error) < 3.0 * f.diagnostics.bias_uncertainty + 0.005
+    # The tilt the offset caused before the rest was found is levelled at rest with
+    # REST_ACCEL_TIME_CONSTANT (1 s; with accelTimeConstant's 4 s it was 1-4° at 8 s).
+    rest = slice(hold.stop, int(7.9 * RATE))
+    q = f.run(sim.log.gyr[rest], sim.log.acc[rest], sim.log.mag[rest], 1 / RATE)[-1]
+    truth = sim.log.truth[rest.stop - 1]
+    up = [Rotation.from_quat([p[1], p[2], p[3], p[0]]).inv().apply([0.0, 0.0, 1.0]) for p in (q, truth)]
+    tilt = np.degrees(np.arccos(np.clip(np.dot(up[0], up[1]), -1.0, 1.0)))
+    assert tilt < 0.2, tilt
 
 
 def test_wrong_start_converges():
