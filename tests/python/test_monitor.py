@@ -75,7 +75,7 @@ def test_the_shown_figures_are_the_boards_and_follow_the_truth() -> None:
     assert state.calibration == "defaults" and state.firmware == caps[-1]["fw"] and state.reset_cause == "power"
     stats = [line.keys() for line in lines if line.kind == "STAT"]
     assert state.stats >= SECONDS - 1 and state.stat in stats
-    # The sample rate on the board's clock (RAW samples between STAT lines).
+    # The sample rate on the board's clock (the sample index over the STAT lines).
     assert state.sample_rate_hz is not None and abs(state.sample_rate_hz - DEFAULT_RATE) <= 1
     assert state.dropped == state.corrupt == state.skipped == state.resets == 0
     assert state.seconds >= SECONDS and state.rates_dps is not None and state.field_ut is not None

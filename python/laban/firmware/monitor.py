@@ -11,13 +11,16 @@ lost or damaged on the way, its STAT counters, calibration and capabilities.
 The board is put in raw mode (recorder.start_raw_mode), so that each sample's RAW line
 gives the rates (decoded by the C core as the board decodes them) and its ATT lines the
 board's own roll, pitch and heading. The sample rate is counted on the board's clock:
-the RAW samples between two STAT lines, which the board sends once a second. From the
+the sample index's advance over the last ten STAT lines, which the board sends once a
+second, each up to 250 ms late (docs/protocol.md): over ten seconds that lateness is
+at most 2.5 % of the rate, over one it was 25 %. From the
 simulated board the twin's true angles for the last ATT sample come too.
 """
 
 from __future__ import annotations
 
 import time
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -34,6 +37,10 @@ __all__ = ["Monitor", "MonitorState"]
 
 #: Most recent WARN and ERR lines kept for the display.
 MESSAGES_KEPT = 5
+
+
+#: STAT lines (board seconds) the sample rate is measured over.
+STAT_SPAN = 10
 
 
 @dataclass
@@ -59,7 +66,7 @@ class MonitorState:
     truth_declination_deg: float = 0.0  #: sim: the declination at the twin's place (its heading is true north)
     samples: int = 0  #: RAW lines taken
     attitudes: int = 0  #: ATT lines taken
-    sample_rate_hz: float | None = None  #: RAW samples between the last two STAT lines (the board's second)
+    sample_rate_hz: float | None = None  #: samples a board second, over the last STAT_SPAN STAT lines
     lines_per_s: float | None = None  #: lines taken per wall-clock second, over the last STAT interval
     dropped: int = 0  #: lines missing from the sequence numbers
     corrupt: int = 0  #: lines with a bad checksum or cut short
@@ -140,9 +147,9 @@ class Monitor:
         self.rate = rate
         self.out = out
         self.state = MonitorState(port.name)
-        self._since_stat = 0
         self._lines_since_stat = 0
         self._stat_wall: float | None = None
+        self._stat_samples: deque[tuple[int, int]] = deque(maxlen=STAT_SPAN + 1)  #: (STAT count, sample index)
         self._base = (0, 0, 0)
         self._started = False
         self._last_raw: RawSample | None = None
@@ -164,7 +171,7 @@ class Monitor:
         if not self._started:  # the counts start here; a reset or a reconnect carries them on
             self._started = True
             self._base = (self.port.corrupt, self.port.sequence.lost, self.port.banners)
-        self._since_stat = 0
+        self._stat_samples.clear()  # the sample index starts again with the board
         self._stat_wall = None
         state.first_sample = None
         return state
@@ -194,7 +201,6 @@ class Monitor:
                     if state.first_sample is None:
                         state.first_sample = sample.sample
                     state.samples += 1
-                    self._since_stat += 1
                     self._last_raw = sample
                     raw.append(sample)
                 elif line.kind == "ATT":
@@ -257,10 +263,13 @@ class Monitor:
         state.stats += 1
         now = time.monotonic()
         if self._stat_wall is not None:
-            state.sample_rate_hz = float(self._since_stat)
             state.lines_per_s = self._lines_since_stat / max(now - self._stat_wall, 1e-9)
+        if state.sample is not None:
+            self._stat_samples.append((state.stats, state.sample))
+            (first_stat, first_sample), (last_stat, last_sample) = self._stat_samples[0], self._stat_samples[-1]
+            if last_stat > first_stat:  # the index wraps at 2**32
+                state.sample_rate_hz = ((last_sample - first_sample) % 2**32) / (last_stat - first_stat)
         self._stat_wall = now
-        self._since_stat = 0
         self._lines_since_stat = 0
 
     def run(
