@@ -147,7 +147,9 @@ def test_gyro_offset_is_learned_at_rest(seed):
     offset = np.radians(np.clip(rng.normal(0.0, 5.0, 3), -20.0, 20.0))
     errors_ = twin.ImuErrors.ideal()
     board = twin.ImuErrors(**{**errors_.__dict__, "gyro_bias": offset})
-    sim = twin.simulate("static", 30.0, RATE, seed, imu_errors=board, magnetometer_errors=twin.MagnetometerErrors.ideal())
+    sim = twin.simulate(
+        "static", 30.0, RATE, seed, imu_errors=board, magnetometer_errors=twin.MagnetometerErrors.ideal()
+    )
     f = LabanFilter(LabanFilterSettings(declination=float(sim.log.meta["declination_deg"])))
     hold = slice(0, int(4.0 * RATE))
     f.run(sim.log.gyr[hold], sim.log.acc[hold], sim.log.mag[hold], 1 / RATE)
