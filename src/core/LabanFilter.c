@@ -28,8 +28,11 @@ const LabanFilterSettings LabanFilterDefaultSettings = LABAN_FILTER_DEFAULTS;
 #define HEADING_WARM_UP 1.0f
 /** Smoothing of the field's magnitude and dip before they are judged, s. */
 #define INDICATOR_TIME_CONSTANT 0.3f
-/** Smallest bias uncertainty a rest gives, rad/s (0.02 °/s: the rest's averaging of the MPU6050's noise). */
-#define REST_BIAS_UNCERTAINTY (0.02f * LABAN_RADIANS_PER_DEGREE)
+
+/** Time constant of the inclination at rest, s: the accelerometer then reads gravity and its
+ * noise alone (0.6° a sample at 200 Hz, 0.04° over a second), and the rest detector has
+ * seen a second of quiet (its minimumDuration) before it says so. */
+#define REST_ACCEL_TIME_CONSTANT 1.0f
 /** The gyroscope's noise per sample, rad/s (0.1 °/s: the MPU6050 at its 188 Hz bandwidth). */
 #define REST_GYRO_NOISE (0.1f * LABAN_RADIANS_PER_DEGREE)
 
@@ -110,7 +113,10 @@ static void CorrectInclination(LabanFilter *const filter, const float *const acc
                                float *const drift) {
     /* drift: float[2], the change's (x, y); its z is 0. At start-up the blocks are
      * averaged by their samples (a block of n weighs n), as single readings would be. */
-    const float rate = filter->coefficients.accelStageRate;
+    /* Each stage has half the time constant; at rest the shorter of the two. */
+    const float motionRate = filter->coefficients.accelStageRate;
+    const float restRate = 2.0f / REST_ACCEL_TIME_CONSTANT;
+    const float rate = filter->half.still && restRate > motionRate ? restRate : motionRate; /* the last block's verdict */
     const float samples = filter->block.samples.count;
     float *const first = filter->accelStage[0];
     float *const second = filter->accelStage[1];
@@ -320,14 +326,14 @@ static void FinishBlock(LabanFilter *const filter) {
 
     LABAN_STAGE(LABAN_STAGE_BIAS);
     if (half->still) {
-        const float k = LabanLevelSteadyGain(dt, c->restBiasRate);
+        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / filter->block.samples.count;
+        const float steady = LabanLevelSteadyGain(dt, c->restBiasRate);
+        const float optimal = filter->biasVariance / (filter->biasVariance + noise);
+        const float k = optimal > steady ? optimal : steady;
         LabanVectorAxpy(filter->bias, k, rate, 3); /* k·(gyro - bias): the same bits as a blend */
         /* The estimate's variance as the low-pass filter carries it: the old error fades
-         * as (1 - k)², the block mean's noise adds k²·σ²/n; never below the rest's floor. */
-        const float floor = REST_BIAS_UNCERTAINTY * REST_BIAS_UNCERTAINTY;
-        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / filter->block.samples.count;
-        const float next = (1.0f - k) * (1.0f - k) * filter->biasVariance + k * k * noise;
-        filter->biasVariance = next > floor ? next : floor;
+         * as (1 - k)², the block mean's noise adds k²·σ²/n. */
+        filter->biasVariance = (1.0f - k) * (1.0f - k) * filter->biasVariance + k * k * noise;
     } else if (dt > 0.0f) {
         LabanVectorAddScalar(&filter->biasVariance, c->biasWalk2 * dt);
         if (!(filter->biasVariance < c->biasVariance0)) {

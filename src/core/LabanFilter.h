@@ -66,7 +66,9 @@ typedef struct {
      * Time constant of the accelerometer's low-pass filter in the inertial frame, s
      * (each of its two stages has half). Short: the gyroscope's drift is corrected
      * quickly, but linear accelerations leak into the tilt (a push of Δv tilts it by
-     * about Δv/(g·τ)); long: the tilt rides on the gyroscope. Default: 4 s.
+     * about Δv/(g·τ)); long: the tilt rides on the gyroscope. At rest the tilt
+     * follows with 1 s instead when that is shorter (the accelerometer then reads gravity
+     * alone). Default: 4 s.
      */
     float accelTimeConstant;
     /**
@@ -111,7 +113,11 @@ typedef struct {
      * (its drift is then mostly the push's). Default: 1 m/s².
      */
     float biasPushScale;
-    /** Time constant with which the bias follows the gyroscope at rest, s. Default: 2 s. */
+    /**
+     * Time constant with which the bias follows the gyroscope at rest, s; while the bias
+     * is less certain than a block's mean, the Kalman gain P/(P + σ²/n) is used instead
+     * (a rest's first blocks are averaged as they come). Default: 2 s.
+     */
     float restBiasTimeConstant;
     /**
      * Time between corrections, s: the slow path runs once this much time has been
