@@ -87,23 +87,6 @@ static void FieldIntoInertial(LabanFilter *const filter, float *const out, const
     LabanVectorRotate(out, filter->strapdown, mean, false);
 }
 
-/* The first reading: the strapdown frame starts level (its roll and pitch), and the
- * heading from the first reading's field (nullable; else 0 until the first field). */
-static void Start(LabanFilter *const filter, const float *const accelerometer, const float *const field) {
-    if (!LabanLevelUprightTo(filter->strapdown, accelerometer, NULL)) {
-        return; /* a zero or downward reading (the strapdown stays the identity): wait for another */
-    }
-    if (field != NULL) {
-        float level[3];
-        LabanVectorRotate(level, filter->strapdown, field, false);
-        LabanLevelTurnTo(filter->heading, -LabanLevelAtan2(level[1], level[0]));
-    }
-    LabanVectorRotate(filter->accelStage[0], filter->strapdown, accelerometer, false);
-    memcpy(filter->accelStage[1], filter->accelStage[0], sizeof filter->accelStage[1]);
-    filter->accelCount = 1.0f;
-    filter->initialised = true;
-}
-
 /* Inclination: gravity in I low-passed by two stages; writes the correction's change
  * (a rotation vector in I, rad) once the start-up is over, else zero. */
 static void CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
@@ -200,12 +183,16 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
 }
 
 /* Heading: the block's field turned into I and levelled; writes the heading
- * correction's drift (a turn about Up, seen in I, rad) for the bias, or leaves it zero. */
-LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial, const bool still,
-                                          float *const drift) {
+ * correction's drift (a turn about Up, seen in I, rad) for the bias, or leaves it as it
+ * was (zero). */
+LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, float *const drift) {
     const LabanFilterCoefficients *const c = &filter->coefficients;
     const float *const h = filter->heading;
     const float dt = filter->fieldTime;
+    const bool still = filter->half.still;
+    filter->fieldTime = 0.0f;
+    float fieldInertial[3];
+    FieldIntoInertial(filter, fieldInertial, filter->block.sums.closed.rate); /* the bias has not changed since */
     float level[3];
     LabanVectorRotate(level, filter->inclination, fieldInertial, false);
     /* The level field's horizontal part turned by the heading: the turn about Up (w, z)
@@ -224,15 +211,24 @@ LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float
         return;
     }
     const bool warm = filter->headingTime >= HEADING_WARM_UP;
-    /* Settled, an error beyond the limit counts as the limit. */
-    const float error =
-        LabanLevelHeadingError(horizontal[0], horizontal[1], warm ? c->headingLimit : (float)INFINITY);
+    /* The error e (the field's angle west of north) as the measure 4·tan(e/4), within
+     * e³/48 of e (0.06 % at 10°, 4 for π at 180°), by the half angle's cosine as in
+     * LabanLevelUprightTo, no atan2: tan(e/4) = west / (|h| + north + √(2|h| (|h| + north))).
+     * Settled, an error beyond the limit counts as the limit. */
+    const float sum = field[0] + horizontal[0]; /* >= 0: the rounded √ is never below |north| */
+    const float denominator = sum + sqrtf((field[0] + field[0]) * sum);
+    const float quarter = denominator > 0.0f ? horizontal[1] / denominator : 1.0f; /* exactly south: 180° */
+    const float error = LabanLevelClamp(4.0f * quarter, warm ? c->headingLimit : (float)INFINITY);
     bool startUp;
     const float fields = filter->block.fieldCount;
     const float gain = LabanLevelGain(dt, still ? c->restMagRate : c->magRate, filter->magCount / fields, &startUp);
     const float change = -gain * error;
-    float step[2];
-    LabanLevelTurnTo(step, change);
+    /* The step: the turn by 4·atan(change/4), the measure's inverse (by e itself when the
+     * gain is 1), as (1 - u², 2u) / (1 + u²) with u = change/4: unit length without a root. */
+    const float u = 0.25f * change;
+    const float u2 = u * u;
+    const float inverse = 1.0f / (1.0f + u2);
+    float step[2] = {(1.0f - u2) * inverse, (u + u) * inverse};
     LabanLevelCompose(filter->heading, step, filter->heading);
     LabanVectorAddScalar(&filter->magCount, fields);
     LabanVectorAddScalar(&filter->headingTime, dt);
@@ -312,10 +308,7 @@ static void FinishBlock(LabanFilter *const filter) {
     const float *const rate = filter->block.sums.closed.rate; /* the bias has not changed since */
     float magDrift[3] = {0.0f, 0.0f, 0.0f};
     if (filter->block.fieldCount > 0.0f) {
-        float field[3];
-        FieldIntoInertial(filter, field, rate);
-        CorrectHeading(filter, field, half->still, magDrift);
-        filter->fieldTime = 0.0f;
+        CorrectHeading(filter, magDrift);
     }
 
     LABAN_STAGE(LABAN_STAGE_BIAS);
@@ -411,10 +404,14 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
     LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
     const float halfDt = 0.5f * dt;
     if (!filter->initialised) {
-        Start(filter, accel, hasField ? field : NULL);
-        if (!filter->initialised) {
-            return;
+        /* The first reading: the strapdown frame starts level (its roll and pitch). The
+         * blocks do the rest: the first block's gravity enters with a gain of 1
+         * (LabanLevelGain averages at first), and so does the first field, on its own
+         * sample (below). */
+        if (!LabanLevelUprightTo(filter->strapdown, accel, NULL)) {
+            return; /* a zero or downward reading (the strapdown stays the identity): wait for another */
         }
+        filter->initialised = true;
     } else {
         Integrate(filter, gyro, halfDt);
     }
@@ -427,10 +424,18 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
     }
     /* A block ends at the sample nearest correctionInterval (half a sample early, so
      * that float rounding of the summed dt never decides), and at once on the first
-     * field, so that the field's reference forms from the start. */
-    if (filter->block.samples.duration + halfDt >= filter->coefficients.correctionInterval ||
-        (filter->block.fieldCount > 0.0f && !filter->fieldSeen)) {
+     * field, so that the field's reference and the heading form from the start. */
+    const bool firstField = filter->block.fieldCount > 0.0f && !filter->fieldSeen;
+    if (filter->block.samples.duration + halfDt >= filter->coefficients.correctionInterval || firstField) {
         CloseBlock(filter);
+    }
+    if (firstField) {
+        /* The heading from the first field at once, on its sample; the second half then
+         * runs without it. */
+        LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
+        float none[3]; /* no drift before the heading has settled */
+        CorrectHeading(filter, none);
+        filter->block.fieldCount = 0.0f;
     }
     LABAN_STAGE(LABAN_STAGE_UPDATE);
 }

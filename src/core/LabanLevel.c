@@ -87,10 +87,6 @@ float LabanLevelAtan2(const float y, const float x) {
     return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE;
 }
 
-float LabanLevelHeadingError(const float x, const float y, const float limit) {
-    return LabanLevelClamp(LabanLevelAtan2(y, x), limit);
-}
-
 LABAN_NOINLINE float LabanLevelClamp(const float x, const float limit) {
     return x > limit ? limit : (x < -limit ? -limit : x);
 }

@@ -60,12 +60,6 @@ void LabanLevelCompose(float *out, const float *a, const float *b);
 /** atan2(y, x) in rad, every quadrant (LabanAngleAtan2 in degrees, scaled; no libm call). */
 float LabanLevelAtan2(float y, float x);
 
-/**
- * The field's heading error, rad: atan2(y, x) of its horizontal part (x north, y
- * west), clamped to ±limit (rad; INFINITY for none).
- */
-float LabanLevelHeadingError(float x, float y, float limit);
-
 /** x clamped to [-limit, limit] (limit >= 0; INFINITY for none): the estimators' limits share it. */
 float LabanLevelClamp(float x, float limit);
 
