@@ -30,8 +30,6 @@ const LabanFilterSettings LabanFilterDefaultSettings = LABAN_FILTER_DEFAULTS;
 #define INDICATOR_TIME_CONSTANT 0.3f
 /** Smallest bias uncertainty a rest gives, rad/s (0.02 °/s: the rest's averaging of the MPU6050's noise). */
 #define REST_BIAS_UNCERTAINTY (0.02f * LABAN_RADIANS_PER_DEGREE)
-/** The gyroscope's noise per sample, rad/s (0.1 °/s: the MPU6050 at its 188 Hz bandwidth). */
-#define REST_GYRO_NOISE (0.1f * LABAN_RADIANS_PER_DEGREE)
 
 /* LabanFilterCoefficients in their order, from LabanFilterSettings' floats (LabanLevelDerive):
  * 2/τ, rates 1/τ, radians, squares. */
@@ -126,17 +124,17 @@ static bool Near(const LabanFilter *const filter, const float *const field, cons
  * since it became steady (within the tolerance of that mean), with the turn of the
  * body meanwhile. */
 static void FollowCandidate(LabanFilter *const filter, const bool follow, const float dt) {
-    if (follow && filter->candidateCount > 0.0f && Near(filter, filter->fieldSmooth, filter->candidate)) {
+    /* None yet: the candidate (0, 0) is near no field. */
+    if (follow && Near(filter, filter->fieldSmooth, filter->candidate)) {
         LabanVectorAddScalar(&filter->steadyTime, dt);
         LabanVectorAddScalar(&filter->steadyTurn, sqrtf(filter->rateSquare) * dt);
-        LabanVectorAddScalar(&filter->candidateCount, 1.0f);
-        LabanVectorBlend(filter->candidate, filter->fieldSmooth, 1.0f / filter->candidateCount, 2);
     } else {
         filter->steadyTime = 0.0f;
         filter->steadyTurn = 0.0f;
-        filter->candidateCount = 1.0f;
-        memcpy(filter->candidate, filter->fieldSmooth, sizeof filter->candidate);
+        filter->candidateCount = 0.0f; /* the mean starts again: a gain of 1 */
     }
+    LabanVectorAddScalar(&filter->candidateCount, 1.0f);
+    LabanVectorBlend(filter->candidate, filter->fieldSmooth, 1.0f / filter->candidateCount, 2);
 }
 
 /* Judges the field (its horizontal and vertical parts in the level frame, µT, smoothed,
@@ -185,14 +183,14 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
 /* Heading: the block's field turned into I and levelled; writes the heading
  * correction's drift (a turn about Up, seen in I, rad) for the bias, or leaves it as it
  * was (zero). */
-LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, float *const drift) {
+LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial,
+                                          const float fields, float *const drift) {
+    /* fields: how many readings fieldInertial is the mean of */
     const LabanFilterCoefficients *const c = &filter->coefficients;
     const float *const h = filter->heading;
     const float dt = filter->fieldTime;
     const bool still = filter->half.still;
     filter->fieldTime = 0.0f;
-    float fieldInertial[3];
-    FieldIntoInertial(filter, fieldInertial, filter->block.sums.closed.rate); /* the bias has not changed since */
     float level[3];
     LabanVectorRotate(level, filter->inclination, fieldInertial, false);
     /* The level field's horizontal part turned by the heading: the turn about Up (w, z)
@@ -220,7 +218,6 @@ LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, float *cons
     const float quarter = denominator > 0.0f ? horizontal[1] / denominator : 1.0f; /* exactly south: 180° */
     const float error = LabanLevelClamp(4.0f * quarter, warm ? c->headingLimit : (float)INFINITY);
     bool startUp;
-    const float fields = filter->block.fieldCount;
     const float gain = LabanLevelGain(dt, still ? c->restMagRate : c->magRate, filter->magCount / fields, &startUp);
     const float change = -gain * error;
     /* The step: the turn by 4·atan(change/4), the measure's inverse (by e itself when the
@@ -308,7 +305,9 @@ static void FinishBlock(LabanFilter *const filter) {
     const float *const rate = filter->block.sums.closed.rate; /* the bias has not changed since */
     float magDrift[3] = {0.0f, 0.0f, 0.0f};
     if (filter->block.fieldCount > 0.0f) {
-        CorrectHeading(filter, magDrift);
+        float field[3];
+        FieldIntoInertial(filter, field, rate);
+        CorrectHeading(filter, field, filter->block.fieldCount, magDrift);
     }
 
     LABAN_STAGE(LABAN_STAGE_BIAS);
@@ -316,10 +315,12 @@ static void FinishBlock(LabanFilter *const filter) {
         const float k = LabanLevelSteadyGain(dt, c->restBiasRate);
         LabanVectorAxpy(filter->bias, k, rate, 3); /* k·(gyro - bias): the same bits as a blend */
         /* The estimate's variance as the low-pass filter carries it: the old error fades
-         * as (1 - k)², the block mean's noise adds k²·σ²/n; never below the rest's floor. */
+         * as (1 - k)², down to the rest's floor, the noise of the gyroscope's mean: the
+         * low-pass's own, k·σ²/(2n) for blocks of n samples of noise σ, stays below it
+         * while k < 0.08 n (at the defaults k = 0.02 per block of 8). */
         const float floor = REST_BIAS_UNCERTAINTY * REST_BIAS_UNCERTAINTY;
-        const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / filter->block.samples.count;
-        const float next = (1.0f - k) * (1.0f - k) * filter->biasVariance + k * k * noise;
+        const float fade = 1.0f - k;
+        const float next = fade * fade * filter->biasVariance;
         filter->biasVariance = next > floor ? next : floor;
     } else if (dt > 0.0f) {
         LabanVectorAddScalar(&filter->biasVariance, c->biasWalk2 * dt);
@@ -417,25 +418,26 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
     }
     Accumulate(filter, gyro, accel, dt);
     LabanVectorAddScalar(&filter->fieldTime, dt);
-    if (hasField) {
+    const bool firstField = hasField && !filter->fieldSeen;
+    if (hasField && !firstField) {
         LabanVectorAdd(filter->block.fieldSum, field, 3);
         LabanVectorAddScalar(&filter->block.fieldTimes, filter->block.samples.duration);
         LabanVectorAddScalar(&filter->block.fieldCount, 1.0f);
     }
     /* A block ends at the sample nearest correctionInterval (half a sample early, so
-     * that float rounding of the summed dt never decides), and at once on the first
-     * field, so that the field's reference and the heading form from the start. */
-    const bool firstField = filter->block.fieldCount > 0.0f && !filter->fieldSeen;
-    if (filter->block.samples.duration + halfDt >= filter->coefficients.correctionInterval || firstField) {
+     * that float rounding of the summed dt never decides). */
+    if (filter->block.samples.duration + halfDt >= filter->coefficients.correctionInterval) {
         CloseBlock(filter);
     }
     if (firstField) {
-        /* The heading from the first field at once, on its sample; the second half then
-         * runs without it. */
+        /* The first field (not summed): the reference and the heading form from it at
+         * once, on its own sample, with a gain of 1. */
         LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
+        float inertial[3];
         float none[3]; /* no drift before the heading has settled */
-        CorrectHeading(filter, none);
-        filter->block.fieldCount = 0.0f;
+        LabanVectorRotate(inertial, filter->strapdown, field, false);
+        CorrectHeading(filter, inertial, 1.0f, none);
+        LabanStillnessUpdateField(&filter->rest, field);
     }
     LABAN_STAGE(LABAN_STAGE_UPDATE);
 }

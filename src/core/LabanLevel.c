@@ -16,11 +16,12 @@
 bool LabanLevelUprightTo(float *const q, const float *const v, float *const correction) {
     const float norm = sqrtf(LabanVectorSquares(v, 3));
     const float sum = norm + v[2];
-    q[1] = 0.0f;
-    q[2] = 0.0f;
     q[3] = 0.0f;
-    if (!(norm > 0.0f) || !(sum > 1e-3f * norm) || !isfinite(norm)) {
+    /* Also false for a zero v (0 > 0), an infinite one (inf > inf) and NaN. */
+    if (!(sum > 1e-3f * norm)) {
         q[0] = 1.0f;
+        q[1] = 0.0f;
+        q[2] = 0.0f;
         return false;
     }
     const float inverse = 1.0f / sqrtf(2.0f * norm * sum);
@@ -28,10 +29,10 @@ bool LabanLevelUprightTo(float *const q, const float *const v, float *const corr
     q[1] = v[1] * inverse;
     q[2] = -v[0] * inverse;
     if (correction != NULL) {
-        /* 1/|v| = 2 (|v| + v_z) inverse²: no second division. */
-        const float toUnit = 2.0f * sum * inverse * inverse;
-        correction[0] = v[1] * toUnit;
-        correction[1] = -v[0] * toUnit;
+        /* (v_y, -v_x) / |v| = 2 w (x, y): the rotation's sine times its axis. */
+        const float twice = q[0] + q[0];
+        correction[0] = q[1] * twice;
+        correction[1] = q[2] * twice;
     }
     return true;
 }

@@ -96,6 +96,7 @@ bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStilln
     }
     /* before the first block it counts nothing: no field has been seen */
     LabanVectorAddScalar(&detector->sinceField, dt);
+    /* The first block's deviations are from the zero means (gravity among them): not quiet. */
     bool quiet = true;
     for (size_t sensor = 0; sensor < 2; sensor++) {
         const float deviation = DeviationThenFollow(detector->mean[sensor], block->sum[sensor],
@@ -103,12 +104,6 @@ bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStilln
         if (!(deviation < c->threshold2[sensor])) {
             quiet = false;
         }
-    }
-    if (!detector->initialised) {
-        detector->initialised = true;
-        detector->blocks = 1.0f;
-        detector->quietTime = 0.0f;
-        return false;
     }
     const float *const accelMean = detector->mean[LABAN_STILLNESS_ACCELEROMETER];
     const float *const gyroMean = detector->mean[LABAN_STILLNESS_GYROSCOPE];

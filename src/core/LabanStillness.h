@@ -108,7 +108,6 @@ typedef struct {
 /** Detector state: plain data, copied to save and restore. Read it through the functions below. */
 typedef struct {
     /* Scalars first: within the AVR's 63-byte displacement of the state's start. */
-    bool initialised;
     bool fieldInitialised;
     bool fieldAnchored; /**< fieldAnchor belongs to the current quiet period */
     float quietTime;      /**< s the sensor has been quiet */
