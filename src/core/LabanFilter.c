@@ -20,8 +20,6 @@
 
 const LabanFilterSettings LabanFilterDefaultSettings = LABAN_FILTER_DEFAULTS;
 
-/** Averaging of the rotation rate for judging how far the body turned, s. */
-#define RATE_TIME_CONSTANT 0.25f
 /** Time constant with which the field reference follows an undisturbed field, s. */
 #define REFERENCE_TIME_CONSTANT 30.0f
 /** Time the heading averages fields before their error is limited and they feed the bias, s. */
@@ -127,7 +125,9 @@ static void FollowCandidate(LabanFilter *const filter, const bool follow, const 
     /* None yet: the candidate (0, 0) is near no field. */
     if (follow && Near(filter, filter->fieldSmooth, filter->candidate)) {
         LabanVectorAddScalar(&filter->steadyTime, dt);
-        LabanVectorAddScalar(&filter->steadyTurn, sqrtf(filter->rateSquare) * dt);
+        /* the block's mean rate (less the bias): CorrectHeading's block, closed (a first
+         * field, from an open block, finds no candidate to follow) */
+        LabanVectorAddScalar(&filter->steadyTurn, sqrtf(LabanVectorSquares(filter->block.sums.closed.rate, 3)) * dt);
     } else {
         filter->steadyTime = 0.0f;
         filter->steadyTurn = 0.0f;
@@ -145,11 +145,9 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
     const float smooth = LabanLevelGain(dt, 1.0f / INDICATOR_TIME_CONSTANT, filter->smoothCount, NULL);
     LabanVectorAddScalar(&filter->smoothCount, 1.0f);
     LabanVectorBlend(filter->fieldSmooth, field, smooth, 2);
-    if (!filter->fieldSeen) {
-        memcpy(filter->reference, filter->fieldSmooth, sizeof filter->reference);
-        filter->fieldSeen = true;
-    }
-    /* The first readings form the reference. */
+    filter->fieldSeen = true;
+    /* The first readings form the reference (the first one through the blend at the
+     * end, with a gain of 1). */
     const bool forming = !filter->fieldProven && filter->headingTime < HEADING_WARM_UP;
     const bool matches = forming || Near(filter, filter->fieldSmooth, filter->reference);
     /* A disturbed field, or any before a reference is proven, is a candidate: steady for
@@ -279,8 +277,6 @@ static void CloseBlock(LabanFilter *const filter) {
     float *const rate = filter->block.sums.closed.rate;
     LabanVectorScale(rate, inverse, block->sum[LABAN_STILLNESS_GYROSCOPE], 3);
     LabanVectorSubtract(rate, rate, filter->bias, 3);
-    const float rateSquare = LabanVectorSquares(rate, 3);
-    LabanVectorBlend(&filter->rateSquare, &rateSquare, LabanLevelSteadyGain(dt, 1.0f / RATE_TIME_CONSTANT), 1);
     float push[3];
     LabanVectorSubtract(push, accel, filter->accelStage[1], 3);
     half->push2 = LabanVectorSquares(push, 3);

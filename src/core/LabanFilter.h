@@ -213,7 +213,6 @@ typedef struct {
     float candidateCount;   /**< fields in the candidate's mean */
     float steadyTime;       /**< s the field has stayed with the candidate */
     float steadyTurn;       /**< rad the body has turned meanwhile */
-    float rateSquare;       /**< (rad/s)², the block's mean rate squared, low-passed over 0.25 s */
     float heading[2];       /**< level -> magnetic NWU: the turn about Up (w, z) */
     float fieldSmooth[2];   /**< µT, the field's horizontal and vertical parts (level frame), smoothed for judging it */
     float reference[2];     /**< µT, the field taken as undisturbed, the same parts */
