@@ -71,11 +71,13 @@ float LabanVectorSquares(const float *const x, const uint8_t n) {
 }
 
 void LabanVectorCross(float *const out, const float *const a, const float *const b) {
-    /* out[i] = a[i+1] b[i+2] - a[i+2] b[i+1], indices mod 3. */
+    /* out[i] = a[i+1] b[i+2] - a[i+2] b[i+1], indices mod 3: j and k walk 1, 2, 0 and 2, 0, 1. */
+    uint8_t j = 1;
+    uint8_t k = 2;
     for (uint8_t i = 0; i < 3; i++) {
-        const uint8_t j = i == 2 ? 0 : i + 1;
-        const uint8_t k = j == 2 ? 0 : j + 1;
         out[i] = a[j] * b[k] - a[k] * b[j];
+        j = k;
+        k = i;
     }
 }
 
@@ -103,11 +105,8 @@ void LabanVectorRotate(float *const out, const float *const q, const float *cons
         u[i] = inverse ? -q[i + 1] : q[i + 1];
     }
     LabanVectorCross(t, u, v);
-    for (uint8_t i = 0; i < 3; i++) {
-        t[i] += t[i];
-    }
+    LabanVectorAdd(t, t, 3);
     LabanVectorCross(out, u, t);
-    for (uint8_t i = 0; i < 3; i++) {
-        out[i] += v[i] + q[0] * t[i];
-    }
+    LabanVectorAdd(out, v, 3);
+    LabanVectorAxpy(out, q[0], t, 3);
 }
