@@ -88,21 +88,20 @@ static void FieldIntoInertial(LabanFilter *const filter, float *const out, const
 static void CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
                                float *const drift) {
     /* drift: float[2], the change's (x, y); its z is 0. At start-up the blocks are
-     * averaged by their samples (a block of n weighs n), as single readings would be. */
+     * averaged (each block the same time, and so the same samples, as the others). */
     const float rate = filter->coefficients.accelStageRate;
-    const float samples = filter->block.samples.count;
     float *const first = filter->accelStage[0];
     float *const second = filter->accelStage[1];
     bool startUp;
-    const float k = LabanLevelGain(dt, rate, filter->accelCount / samples, &startUp);
+    const float k = LabanLevelGain(dt, rate, filter->accelCount, &startUp);
     LabanVectorBlend(first, accel, k, 3);
     /* At start-up the first stage is the average of all blocks so far; a second average
      * of those averages would keep the first readings' weight for longer. */
     LabanVectorBlend(second, first, startUp ? 1.0f : k, 3);
-    LabanVectorAddScalar(&filter->accelCount, samples);
+    LabanVectorAddScalar(&filter->accelCount, 1.0f);
     memcpy(drift, filter->correction, sizeof filter->correction); /* unchanged if no upright exists */
     (void)LabanLevelUprightTo(filter->inclination, second, filter->correction);
-    if (!startUp && filter->accelCount / samples * dt * rate > 2.0f) {
+    if (!startUp && filter->accelCount * dt * rate > 2.0f) {
         LabanVectorSubtract(drift, filter->correction, drift, 2);
     } else {
         LabanVectorClear(drift, 2);

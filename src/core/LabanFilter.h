@@ -206,7 +206,7 @@ typedef struct {
     LabanFilterHalf half;
     float fieldTime;        /**< s since the last field was used */
     float biasVariance;     /**< (rad/s)² */
-    float accelCount;       /**< corrections so far (start-up gains fall as 1/n) */
+    float accelCount;       /**< blocks so far (start-up gains fall as 1/n) */
     float magCount;         /**< fields used since the heading (re)started */
     float headingTime;      /**< s of fields used since then */
     float smoothCount;      /**< fields smoothed so far */
