@@ -198,7 +198,7 @@ LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float
     LabanLevelTurnProduct(horizontal, turn, level, 2);
     const float horizontal2 = LabanVectorSquares(horizontal, 2);
     const float norm2 = horizontal2 + level[2] * level[2];
-    if (!(horizontal2 > 1e-6f * norm2) || !isfinite(norm2)) {
+    if (!(horizontal2 > 1e-6f * norm2)) { /* also false for an infinite or NaN field (inf > inf) */
         return;
     }
     const float field[2] = {sqrtf(horizontal2), level[2]};

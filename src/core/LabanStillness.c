@@ -91,9 +91,7 @@ bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStilln
      * in them. */
     bool averaging;
     const float alpha = LabanLevelGain(dt, c->meanRate, detector->blocks, &averaging);
-    if (averaging) {
-        LabanVectorAddScalar(&detector->blocks, 1.0f);
-    }
+    LabanVectorAddScalar(&detector->blocks, 1.0f);
     /* before the first block it counts nothing: no field has been seen */
     LabanVectorAddScalar(&detector->sinceField, dt);
     /* The first block's deviations are from the zero means (gravity among them): not quiet. */

@@ -111,7 +111,7 @@ typedef struct {
     bool fieldInitialised;
     bool fieldAnchored; /**< fieldAnchor belongs to the current quiet period */
     float quietTime;      /**< s the sensor has been quiet */
-    float blocks;         /**< blocks seen (the means average 1/n at first), counted while it matters */
+    float blocks;         /**< blocks seen (the means average 1/n at first) */
     float sinceField;     /**< s since the last field sample */
     float fieldAnchorTime; /**< quietTime when fieldAnchor was taken, s */
     float fieldAge;       /**< s since the first field sample (counted up to minimumDuration) */
