@@ -223,7 +223,10 @@ LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float
     const float u2 = u * u;
     const float inverse = 1.0f / (1.0f + u2);
     float step[2] = {(1.0f - u2) * inverse, (u + u) * inverse};
-    LabanLevelCompose(filter->heading, step, filter->heading);
+    float heading[2]; /* the step composed with the heading, kept at unit length (rounding shrinks it) */
+    LabanLevelTurnProduct(heading, step, filter->heading, 2);
+    LabanVectorUnitStep(heading, 2);
+    memcpy(filter->heading, heading, sizeof heading);
     LabanVectorAddScalar(&filter->magCount, fields);
     LabanVectorAddScalar(&filter->headingTime, dt);
     if (warm && !startUp && filter->fieldProven) {

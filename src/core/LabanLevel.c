@@ -76,14 +76,6 @@ LabanQuaternion LabanLevelTurn(const float angle) {
     return q;
 }
 
-void LabanLevelCompose(float *const out, const float *const a, const float *const b) {
-    float product[2];
-    LabanLevelTurnProduct(product, a, b, 2);
-    LabanVectorUnitStep(product, 2);
-    out[0] = product[0];
-    out[1] = product[1];
-}
-
 float LabanLevelAtan2(const float y, const float x) {
     return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE;
 }

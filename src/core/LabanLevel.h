@@ -51,12 +51,6 @@ void LabanLevelTurnTo(float *turn, float angle);
 /** The turn by `angle` (rad) about Up as a quaternion (w, 0, 0, z). */
 LabanQuaternion LabanLevelTurn(float angle);
 
-/**
- * a ⊗ b for two turns about Up, each (w, z), into out (may alias a or b), scaled back
- * to unit length by one Newton step (rounding shrinks a product by about 1e-8).
- */
-void LabanLevelCompose(float *out, const float *a, const float *b);
-
 /** atan2(y, x) in rad, every quadrant (LabanAngleAtan2 in degrees, scaled; no libm call). */
 float LabanLevelAtan2(float y, float x);
 
