@@ -84,8 +84,9 @@ static void FieldIntoInertial(LabanFilter *const filter, float *const out, const
 }
 
 /* Inclination: gravity in I low-passed by two stages; writes the correction's change
- * (a rotation vector in I, rad) once the start-up is over, else zero. */
-static void CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
+ * (a rotation vector in I, rad) and returns whether it is a word on the bias (once the
+ * start-up is over). */
+static bool CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
                                float *const drift) {
     /* drift: float[2], the change's (x, y); its z is 0. At start-up the blocks are
      * averaged (each block the same time, and so the same samples, as the others). */
@@ -101,11 +102,8 @@ static void CorrectInclination(LabanFilter *const filter, const float *const acc
     LabanVectorAddScalar(&filter->accelCount, 1.0f);
     memcpy(drift, filter->correction, sizeof filter->correction); /* unchanged if no upright exists */
     (void)LabanLevelUprightTo(filter->inclination, second, filter->correction);
-    if (!startUp && filter->accelCount * dt * rate > 2.0f) {
-        LabanVectorSubtract(drift, filter->correction, drift, 2);
-    } else {
-        LabanVectorClear(drift, 2);
-    }
+    LabanVectorSubtract(drift, filter->correction, drift, 2);
+    return !startUp && filter->accelCount * dt * rate > 2.0f;
 }
 
 /* True when the field (its horizontal and vertical parts in the level frame, µT) is
@@ -178,9 +176,9 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
 }
 
 /* Heading: the block's field turned into I and levelled; writes the heading
- * correction's drift (a turn about Up, seen in I, rad) for the bias, or leaves it as it
- * was (zero). */
-LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial,
+ * correction's drift (a turn about Up, seen in I, rad) and returns true when it is a
+ * word on the bias (settled, from a proven field). */
+LABAN_NOINLINE static bool CorrectHeading(LabanFilter *const filter, const float *const fieldInertial,
                                           const float fields, float *const drift) {
     /* fields: how many readings fieldInertial is the mean of */
     const LabanFilterCoefficients *const c = &filter->coefficients;
@@ -199,11 +197,11 @@ LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float
     const float horizontal2 = LabanVectorSquares(horizontal, 2);
     const float norm2 = horizontal2 + level[2] * level[2];
     if (!(horizontal2 > 1e-6f * norm2)) { /* also false for an infinite or NaN field (inf > inf) */
-        return;
+        return false;
     }
     const float field[2] = {sqrtf(horizontal2), level[2]};
     if (!AcceptField(filter, field, dt)) {
-        return;
+        return false;
     }
     const bool warm = filter->headingTime >= HEADING_WARM_UP;
     /* The error e (the field's angle west of north) as the measure 4·tan(e/4), within
@@ -229,29 +227,23 @@ LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float
     memcpy(filter->heading, heading, sizeof heading);
     LabanVectorAddScalar(&filter->magCount, fields);
     LabanVectorAddScalar(&filter->headingTime, dt);
-    if (warm && !startUp && filter->fieldProven) {
-        /* A turn about Up, seen in I: Up turned back by the inclination. */
-        const float up[3] = {0.0f, 0.0f, change};
-        LabanVectorRotate(drift, filter->inclination, up, true);
+    if (!(warm && !startUp && filter->fieldProven)) {
+        return false;
     }
+    /* A turn about Up, seen in I: Up turned back by the inclination. */
+    const float up[3] = {0.0f, 0.0f, change};
+    LabanVectorRotate(drift, filter->inclination, up, true);
+    return true;
 }
 
-/* The Kalman gain of one word on the bias, a correction's drift (rad in I over the
- * block) against noise `noise2` ((rad/s)²), and the variance reduced by the share of the
- * three axes it tells about; no word (0) when the drift is zero. */
-static float BiasGain(LabanFilter *const filter, const float *const drift, const float noise2, const float share) {
-    /* Zero (+0 or -0) in all three: their bits but the sign's, without float compares. */
-    uint32_t bits = 0;
-    for (size_t i = 0; i < 3; i++) {
-        uint32_t word;
-        memcpy(&word, &drift[i], sizeof word);
-        bits |= word << 1;
-    }
-    if (bits == 0) {
-        return 0.0f;
-    }
+/* One word on the bias, a correction's drift (rad in I over the block) against noise
+ * `noise2` ((rad/s)²): its Kalman gain times the drift added into `sum`, the variance
+ * reduced by the share of the three axes it tells about; returns the gain. */
+static float BiasWord(LabanFilter *const filter, float *const sum, const float *const drift, const float noise2,
+                      const float share) {
     const float gain = filter->biasVariance / (filter->biasVariance + noise2);
     filter->biasVariance *= 1.0f - share * gain;
+    LabanVectorAxpy(sum, gain, drift, 3);
     return gain;
 }
 
@@ -282,7 +274,7 @@ static void CloseBlock(LabanFilter *const filter) {
     float push[3];
     LabanVectorSubtract(push, accel, filter->accelStage[1], 3);
     half->push2 = LabanVectorSquares(push, 3);
-    CorrectInclination(filter, accel, dt, half->accelDrift);
+    half->accelWord = CorrectInclination(filter, accel, dt, half->accelDrift);
 
     LABAN_STAGE(LABAN_STAGE_REST);
     (void)LabanStillnessUpdateBlock(&filter->rest, block);
@@ -301,11 +293,12 @@ static void FinishBlock(LabanFilter *const filter) {
     LabanFilterHalf *const half = &filter->half;
     const float dt = filter->block.samples.duration;
     const float *const rate = filter->block.sums.closed.rate; /* the bias has not changed since */
-    float magDrift[3] = {0.0f, 0.0f, 0.0f};
+    float magDrift[3];
+    bool magWord = false;
     if (filter->block.fieldCount > 0.0f) {
         float field[3];
         FieldIntoInertial(filter, field, rate);
-        CorrectHeading(filter, field, filter->block.fieldCount, magDrift);
+        magWord = CorrectHeading(filter, field, filter->block.fieldCount, magDrift);
     }
 
     LABAN_STAGE(LABAN_STAGE_BIAS);
@@ -327,18 +320,20 @@ static void FinishBlock(LabanFilter *const filter) {
         }
         const float inverseDt = 1.0f / dt;
         const float noise2 = c->biasNoise2 * inverseDt;
-        const float accelDrift[3] = {half->accelDrift[0], half->accelDrift[1], 0.0f};
         /* The accelerometer tells about the two axes across gravity, the field about the
          * third: their gains one after the other, their drifts so weighted turned into the
          * body at once, each axis's word limited to the gains' share of the limit. */
-        const float accelGain = BiasGain(filter, accelDrift, noise2 * (1.0f + half->push2 * c->inversePush2), 2.0f / 3.0f);
-        const float magGain = BiasGain(filter, magDrift, noise2, 1.0f / 3.0f);
-        float drift[3];
+        float drift[3] = {0.0f, 0.0f, 0.0f};
+        float gains = 0.0f;
+        if (half->accelWord) {
+            gains = BiasWord(filter, drift, half->accelDrift, noise2 * (1.0f + half->push2 * c->inversePush2), 2.0f / 3.0f);
+        }
+        if (magWord) {
+            gains += BiasWord(filter, drift, magDrift, noise2, 1.0f / 3.0f);
+        }
         float body[3];
-        LabanVectorScale(drift, accelGain, accelDrift, 3);
-        LabanVectorAxpy(drift, magGain, magDrift, 3);
         LabanVectorRotate(body, filter->strapdown, drift, true);
-        const float limit = (accelGain + magGain) * c->biasLimit;
+        const float limit = gains * c->biasLimit;
         for (size_t i = 0; i < 3; i++) {
             filter->bias[i] += LabanLevelClamp(-body[i] * inverseDt, limit);
         }

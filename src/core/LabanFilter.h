@@ -171,8 +171,9 @@ typedef struct {
 
 /** What a block's first half of the corrections leaves for the second (the next sample). */
 typedef struct {
-    float accelDrift[2]; /**< the inclination correction's change, a rotation vector in I (x, y), rad */
+    float accelDrift[3]; /**< the inclination correction's change, a rotation vector in I (x, y, 0), rad */
     float push2;         /**< |accelerometer in I - gravity|², (m/s²)² */
+    bool accelWord;      /**< accelDrift is a word on the bias (the inclination's start-up is over) */
     bool still;
     bool pending;        /**< the second half is still to run (the block's sums are kept for it) */
 } LabanFilterHalf;
