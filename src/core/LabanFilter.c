@@ -216,11 +216,9 @@ LABAN_NOINLINE static bool CorrectHeading(LabanFilter *const filter, const float
     const float gain = LabanLevelGain(dt, still ? c->restMagRate : c->magRate, filter->magCount / fields, &startUp);
     const float change = -gain * error;
     /* The step: the turn by 4·atan(change/4), the measure's inverse (by e itself when the
-     * gain is 1), as (1 - u², 2u) / (1 + u²) with u = change/4: unit length without a root. */
-    const float u = 0.25f * change;
-    const float u2 = u * u;
-    const float inverse = 1.0f / (1.0f + u2);
-    float step[2] = {(1.0f - u2) * inverse, (u + u) * inverse};
+     * gain is 1). */
+    float step[2];
+    LabanLevelTurnBy(step, change);
     float heading[2]; /* the step composed with the heading, kept at unit length (rounding shrinks it) */
     LabanLevelTurnProduct(heading, step, filter->heading, 2);
     LabanVectorUnitStep(heading, 2);

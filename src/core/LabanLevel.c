@@ -64,9 +64,32 @@ LabanQuaternion LabanLevelTurnAboutUp(const LabanQuaternion turn, const LabanQua
     return result;
 }
 
+void LabanLevelTurnBy(float *const turn, const float change) {
+    /* (cos, sin) of the half angle 2·atan(u) from its half's tangent u = change/4. */
+    const float u = 0.25f * change;
+    const float u2 = u * u;
+    const float inverse = 1.0f / (1.0f + u2);
+    turn[0] = (1.0f - u2) * inverse;
+    turn[1] = (u + u) * inverse;
+}
+
 LABAN_NOINLINE void LabanLevelTurnTo(float *const turn, const float angle) {
-    /* The half angle's cosine and sine (LabanAngle: no libm). */
-    LabanAngleSinCos(angle * (0.5f * LABAN_DEGREES_PER_RADIAN), &turn[1], &turn[0]);
+    /* The turn by x = angle/2^k, |x| <= 1/16, doubled k times ((w + iz)² turns twice as
+     * far): LabanLevelTurnBy of 4·tan(x/4) = x (1 + x²/48), within x⁴/3840 (4e-9) of it.
+     * An infinity stops halving and gives NaN. */
+    float x = angle;
+    uint8_t doublings = 0;
+    while ((x > 0.0625f || x < -0.0625f) && doublings < 128u) {
+        x *= 0.5f;
+        doublings++;
+    }
+    LabanLevelTurnBy(turn, x * (1.0f + x * x * (1.0f / 48.0f)));
+    for (; doublings > 0u; doublings--) {
+        float twice[2];
+        LabanLevelTurnProduct(twice, turn, turn, 2);
+        turn[0] = twice[0];
+        turn[1] = twice[1];
+    }
 }
 
 LabanQuaternion LabanLevelTurn(const float angle) {

@@ -44,9 +44,19 @@ LabanQuaternion LabanLevelTurnAboutUp(LabanQuaternion turn, LabanQuaternion q);
 
 /**
  * The turn by `angle` (rad, counter-clockwise seen from above) about Up, as (w, z) in
- * turn[0..1]: the half angle's cosine and sine (LabanAngleSinCos, no libm call).
+ * turn[0..1]: the half angle's cosine and sine, without a trigonometric function (the
+ * turn by angle/2^k from LabanLevelTurnBy, doubled k times: within about 2^k·6e-8 rad,
+ * 4e-6 rad at π).
  */
 void LabanLevelTurnTo(float *turn, float angle);
+
+/**
+ * The turn about Up, (w, z) in turn[0..1], by 4·atan(change/4) (change in rad): within
+ * change³/48 of a turn by `change` (3e-5 rad at 10°), unit length without a square
+ * root: (1 - u², 2u) / (1 + u²), u = change/4. A correction by the error measure
+ * 4·tan(e/4) of an angle e turns by e itself.
+ */
+void LabanLevelTurnBy(float *turn, float change);
 
 /** The turn by `angle` (rad) about Up as a quaternion (w, 0, 0, z). */
 LabanQuaternion LabanLevelTurn(float angle);

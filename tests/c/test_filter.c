@@ -6,6 +6,7 @@
 
 #include "LabanAngle.h"
 #include "LabanFilter.h"
+#include "LabanLevel.h"
 #include "LabanQuaternion.h"
 #include "LabanTest.h"
 
@@ -423,6 +424,28 @@ static void TestSinCosOutOfRange(void) {
     CHECK(isnan(s) && isnan(c));
 }
 
+/* LabanLevelTurnTo (the declination's turn, smooth's heading turns) without a
+ * trigonometric function: the half angle's cosine and sine against libm's in double,
+ * within 2^k·6e-8 for k halvings to 1/16 rad (4e-6 at π); an infinity gives NaN. */
+static void TestTurnTo(void) {
+    const double angles[] = {0.0, 1e-6, -0.003, 0.0625, 0.07, -0.5, 1.0, 2.0, -3.0, 3.14159265, -3.14159265, 6.0, -20.0};
+    double worst = 0, worstPi = 0;
+    for (size_t i = 0; i < sizeof angles / sizeof angles[0]; i++) {
+        float turn[2];
+        LabanLevelTurnTo(turn, (float)angles[i]);
+        const double half = 0.5 * (double)(float)angles[i];
+        const double error = fmax(fabs(turn[0] - cos(half)), fabs(turn[1] - sin(half)));
+        if (fabs(angles[i]) <= 3.2) worstPi = fmax(worstPi, error);
+        worst = fmax(worst, error);
+    }
+    printf("LabanLevelTurnTo: worst %.2e within ±π, %.2e to 20 rad\n", worstPi, worst);
+    CHECK(worstPi < 4e-6);
+    CHECK(worst < 2e-5);
+    float turn[2];
+    LabanLevelTurnTo(turn, (float)INFINITY);
+    CHECK(isnan(turn[0]) && isnan(turn[1]));
+}
+
 int main(void) {
     TestFrames();
     TestSplitBatch();
@@ -434,5 +457,6 @@ int main(void) {
     TestBadSamples();
     TestDeclination();
     TestSinCosOutOfRange();
+    TestTurnTo();
     return LabanTestFinish("test_filter");
 }
