@@ -161,8 +161,8 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
             filter->magDisturbed = true;
             return false;
         }
-        /* A new field: the reference, and the heading starts again. */
-        memcpy(filter->reference, filter->candidate, sizeof filter->reference);
+        /* A new field: the reference (through the blend below, with a gain of 1 from a
+         * count of 0), and the heading starts again. */
         filter->magCount = 0.0f;
         filter->headingTime = 0.0f;
         filter->steadyTime = 0.0f;
@@ -336,13 +336,10 @@ static void FinishBlock(LabanFilter *const filter) {
             filter->bias[i] += LabanLevelClamp(-body[i] * inverseDt, limit);
         }
     }
-    /* One Newton step for 1/|q| keeps the strapdown a unit quaternion (each step grows
-     * it by θ²/8); a full normalisation if it ever strays. */
+    /* The strapdown back to a unit quaternion once a block (each step grows it by |g|²,
+     * θ²/4 for a sample's turn θ): a square root and a division, whatever it strayed by. */
     float *const q = filter->strapdown;
-    const float norm2 = LabanVectorSquares(q, 4);
-    const float stray = fabsf(norm2 - 1.0f); /* a float: avr-libc's fabsf is fabs, a double */
-    /* the first: LabanVectorUnitStep's */
-    LabanVectorMultiplyBy(q, stray < 0.01f ? 1.5f - 0.5f * norm2 : 1.0f / sqrtf(norm2), 4);
+    LabanVectorMultiplyBy(q, 1.0f / sqrtf(LabanVectorSquares(q, 4)), 4);
     memset(&filter->block, 0, sizeof filter->block);
     half->pending = false;
 }
