@@ -24,10 +24,10 @@ bool LabanLevelUprightTo(float *const q, const float *const v, float *const corr
         q[2] = 0.0f;
         return false;
     }
-    const float inverse = 1.0f / sqrtf(2.0f * norm * sum);
-    q[0] = sum * inverse;
-    q[1] = v[1] * inverse;
-    q[2] = -v[0] * inverse;
+    q[0] = sum;
+    q[1] = v[1];
+    q[2] = -v[0];
+    LabanVectorMultiplyBy(q, 1.0f / sqrtf(2.0f * norm * sum), 3);
     if (correction != NULL) {
         /* (v_y, -v_x) / |v| = 2 w (x, y): the rotation's sine times its axis. */
         const float twice = q[0] + q[0];
