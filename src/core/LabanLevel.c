@@ -68,9 +68,9 @@ void LabanLevelTurnBy(float *const turn, const float change) {
     /* (cos, sin) of the half angle 2·atan(u) from its half's tangent u = change/4. */
     const float u = 0.25f * change;
     const float u2 = u * u;
-    const float inverse = 1.0f / (1.0f + u2);
-    turn[0] = (1.0f - u2) * inverse;
-    turn[1] = (u + u) * inverse;
+    turn[0] = 1.0f - u2;
+    turn[1] = u + u;
+    LabanVectorMultiplyBy(turn, 1.0f / (1.0f + u2), 2);
 }
 
 LABAN_NOINLINE void LabanLevelTurnTo(float *const turn, const float angle) {
