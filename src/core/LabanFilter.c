@@ -182,18 +182,16 @@ LABAN_NOINLINE static bool CorrectHeading(LabanFilter *const filter, const float
                                           const float fields, float *const drift) {
     /* fields: how many readings fieldInertial is the mean of */
     const LabanFilterCoefficients *const c = &filter->coefficients;
-    const float *const h = filter->heading;
     const float dt = filter->fieldTime;
     const bool still = filter->half.still;
     filter->fieldTime = 0.0f;
+    /* The field in the magnetic frame the heading makes of the level one: turned by
+     * heading ⊗ inclination, I -> magnetic NWU (north, west, and the level field's up). */
+    float magnetic[4];
+    LabanLevelTurnProduct(magnetic, filter->heading, filter->inclination, 4);
     float level[3];
-    LabanVectorRotate(level, filter->inclination, fieldInertial, false);
-    /* The level field's horizontal part turned by the heading: the turn about Up (w, z)
-     * by its angle's cosine and sine. */
-    float turn[2]; /* (w² - z², 2wz): the heading's turn composed with itself */
-    LabanLevelTurnProduct(turn, h, h, 2);
-    float horizontal[2]; /* north, west */
-    LabanLevelTurnProduct(horizontal, turn, level, 2);
+    LabanVectorRotate(level, magnetic, fieldInertial, false);
+    const float *const horizontal = level; /* north, west */
     const float horizontal2 = LabanVectorSquares(horizontal, 2);
     const float norm2 = horizontal2 + level[2] * level[2];
     if (!(horizontal2 > 1e-6f * norm2)) { /* also false for an infinite or NaN field (inf > inf) */
