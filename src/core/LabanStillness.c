@@ -44,11 +44,10 @@ void LabanStillnessBlockClear(LabanStillnessBlock *const block) { memset(block, 
 void LabanStillnessAccumulate(LabanStillnessBlock *const block, const float *const gyroscope,
                               const float *const accelerometer, const float dt) {
     LabanVectorAddScalar(&block->duration, dt);
-    const float *const reading[2] = {gyroscope, accelerometer};
-    for (size_t sensor = 0; sensor < 2; sensor++) {
-        LabanVectorAdd(block->sum[sensor], reading[sensor], 3);
-        LabanVectorAddScalar(&block->squares[sensor], LabanVectorSquares(reading[sensor], 3));
-    }
+    LabanVectorAdd(block->sum[LABAN_STILLNESS_GYROSCOPE], gyroscope, 3);
+    LabanVectorAddScalar(&block->squares[LABAN_STILLNESS_GYROSCOPE], LabanVectorSquares(gyroscope, 3));
+    LabanVectorAdd(block->sum[LABAN_STILLNESS_ACCELEROMETER], accelerometer, 3);
+    LabanVectorAddScalar(&block->squares[LABAN_STILLNESS_ACCELEROMETER], LabanVectorSquares(accelerometer, 3));
     LabanVectorAddScalar(&block->count, 1.0f);
 }
 
