@@ -186,18 +186,18 @@ LABAN_NOINLINE static bool CorrectHeading(LabanFilter *const filter, const float
     const bool still = filter->half.still;
     filter->fieldTime = 0.0f;
     /* The field in the magnetic frame the heading makes of the level one: turned by
-     * heading ⊗ inclination, I -> magnetic NWU (north, west, and the level field's up). */
-    float magnetic[4];
-    LabanLevelTurnProduct(magnetic, filter->heading, filter->inclination, 4);
-    float level[3];
-    LabanVectorRotate(level, magnetic, fieldInertial, false);
-    const float *const horizontal = level; /* north, west */
+     * heading ⊗ inclination, I -> magnetic NWU: (north, west, up). */
+    float toMagnetic[4];
+    LabanLevelTurnProduct(toMagnetic, filter->heading, filter->inclination, 4);
+    float magnetic[3];
+    LabanVectorRotate(magnetic, toMagnetic, fieldInertial, false);
+    const float *const horizontal = magnetic; /* north, west */
     const float horizontal2 = LabanVectorSquares(horizontal, 2);
-    const float norm2 = horizontal2 + level[2] * level[2];
+    const float norm2 = horizontal2 + magnetic[2] * magnetic[2];
     if (!(horizontal2 > 1e-6f * norm2)) { /* also false for an infinite or NaN field (inf > inf) */
         return false;
     }
-    const float field[2] = {sqrtf(horizontal2), level[2]};
+    const float field[2] = {sqrtf(horizontal2), magnetic[2]};
     if (!AcceptField(filter, field, dt)) {
         return false;
     }

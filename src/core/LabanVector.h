@@ -25,7 +25,7 @@ extern "C" {
 /** x[i] = 0 for i < n. */
 void LabanVectorClear(float *x, uint8_t n);
 
-/** y[i] += x[i] for i < n. */
+/** y[i] += x[i] for i < n (x may be y: doubles it). */
 void LabanVectorAdd(float *y, const float *x, uint8_t n);
 
 /**
