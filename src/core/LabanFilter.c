@@ -75,8 +75,8 @@ void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings 
  * lag Σ m_k with `lag` the mean lag; the second order is left out: a direction error
  * of φ²/2 (2e-3 rad at 200°/s over half of 40 ms, 1e-4 rad at 50°/s). */
 static void FieldIntoInertial(LabanFilter *const filter, float *const out, const float *const rate) {
-    const float lag = filter->block.samples.duration - filter->block.fieldTimes / filter->block.fieldCount;
-    float *const mean = filter->block.sums.closed.field; /* Σ m_k / n */
+    const float lag = filter->block.samples.duration - filter->block.fieldTimes; /* the mean time, by CloseBlock */
+    float *const mean = filter->block.fieldSum; /* Σ m_k / n, by CloseBlock */
     float first[3];
     LabanVectorCross(first, rate, mean);
     LabanVectorAxpy(mean, -lag, first, 3); /* m - ω × (lag m) */
@@ -244,8 +244,8 @@ static float BiasWord(LabanFilter *const filter, float *const sum, const float *
 }
 
 /* The first half of a block's corrections, when it closes: inclination and rest. The
- * block's sums of turns are spent here; their place keeps the block's mean rate (less the bias)
- * and field for the second half. */
+ * block's sums of turns are spent here; their place keeps the block's mean rate (less the
+ * bias) for the second half, and the field's sums become its means. */
 static void CloseBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
     LabanFilterHalf *const half = &filter->half;
@@ -275,8 +275,9 @@ static void CloseBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_REST);
     (void)LabanStillnessUpdateBlock(&filter->rest, block);
     if (filter->block.fieldCount > 0.0f) {
-        LabanVectorScale(filter->block.sums.closed.field, 1.0f / filter->block.fieldCount, filter->block.fieldSum, 3);
-        LabanStillnessUpdateField(&filter->rest, filter->block.sums.closed.field);
+        /* the fields' mean and their times' mean in place of their sums (FieldIntoInertial) */
+        LabanVectorMultiplyBy(filter->block.fieldSum, 1.0f / filter->block.fieldCount, 4);
+        LabanStillnessUpdateField(&filter->rest, filter->block.fieldSum);
     }
     half->still = LabanStillnessIsStill(&filter->rest);
     half->pending = true;

@@ -188,11 +188,10 @@ typedef struct {
         } open;                   /**< while the block is summed */
         struct {
             float rate[3];  /**< the block's mean gyroscope less the bias, rad/s */
-            float field[3]; /**< its mean field, µT (when it has one) */
         } closed;           /**< between the block's two halves (no sample is summed then) */
     } sums;
-    float fieldSum[3]; /**< Σ field over the block, body frame, µT */
-    float fieldTimes;  /**< Σ of each field's time within the block, s */
+    float fieldSum[3]; /**< Σ field over the block, body frame, µT; its mean once the block closes */
+    float fieldTimes;  /**< Σ of each field's time within the block, s; their mean once it closes */
     float fieldCount;  /**< fields in fieldSum */
 } LabanFilterBlock;
 
