@@ -432,7 +432,8 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
 LabanQuaternion LabanFilterGetQuaternion(const LabanFilter *const filter) {
     float turn[2];
     float product[4];
-    float q[4];
+    LabanQuaternion unit; /* four floats in a row (w, x, y, z), as a LabanVector3 is three: written in place */
+    float *const q = &unit.w;
     /* The turns' product as it is: the Newton step below scales the whole quaternion to
      * unit length (the strapdown's norm grows by up to 1e-5 within a block; the two unit
      * turns' product is a rounding away from it). */
@@ -446,7 +447,6 @@ LabanQuaternion LabanFilterGetQuaternion(const LabanFilter *const filter) {
     LabanVectorAxpy(&product[1], b[0], &a[1], 3);
     LabanLevelTurnProduct(q, turn, product, 4);
     LabanVectorUnitStep(q, 4);
-    const LabanQuaternion unit = {q[0], q[1], q[2], q[3]};
     return unit;
 }
 
