@@ -354,9 +354,8 @@ static void Integrate(LabanFilter *const filter, const float *const gyro, const 
     float *const q = filter->strapdown;
     float *const v = &q[1];
     float h[3];
-    for (size_t i = 0; i < 3; i++) {
-        h[i] = (gyro[i] - filter->bias[i]) * half;
-    }
+    LabanVectorSubtract(h, gyro, filter->bias, 3);
+    LabanVectorMultiplyBy(h, half, 3);
     LabanVectorAdd(filter->block.sums.open.angle, h, 3); /* Φ/2 += h */
     LabanVectorMultiplyBy(h, 1.0f + LabanVectorSquares(h, 3) * (1.0f / 3.0f), 3); /* g */
     float turn[3];
