@@ -312,9 +312,8 @@ static void FinishBlock(LabanFilter *const filter) {
         filter->biasVariance = next > floor ? next : floor;
     } else if (dt > 0.0f) {
         LabanVectorAddScalar(&filter->biasVariance, c->biasWalk2 * dt);
-        if (!(filter->biasVariance < c->biasVariance0)) {
-            filter->biasVariance = c->biasVariance0; /* at most the uncertainty before any rest */
-        }
+        /* at most the uncertainty before any rest (the variance is never negative) */
+        filter->biasVariance = LabanLevelClamp(filter->biasVariance, c->biasVariance0);
         const float inverseDt = 1.0f / dt;
         const float noise2 = c->biasNoise2 * inverseDt;
         /* The accelerometer tells about the two axes across gravity, the field about the
