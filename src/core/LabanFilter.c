@@ -20,8 +20,6 @@
 
 const LabanFilterSettings LabanFilterDefaultSettings = LABAN_FILTER_DEFAULTS;
 
-/** Averaging of the rotation rate for judging how far the body turned, s. */
-#define RATE_TIME_CONSTANT 0.25f
 /** Time constant with which the field reference follows an undisturbed field, s. */
 #define REFERENCE_TIME_CONSTANT 30.0f
 /** Time the heading averages fields before their error is limited and they feed the bias, s. */
@@ -82,58 +80,38 @@ void LabanFilterInitialise(LabanFilter *const filter, const LabanFilterSettings 
  * lag Σ m_k with `lag` the mean lag; the second order is left out: a direction error
  * of φ²/2 (2e-3 rad at 200°/s over half of 40 ms, 1e-4 rad at 50°/s). */
 static void FieldIntoInertial(LabanFilter *const filter, float *const out, const float *const rate) {
-    const float lag = filter->block.samples.duration - filter->block.fieldTimes / filter->block.fieldCount;
-    float *const mean = filter->block.sums.closed.field; /* Σ m_k / n */
+    const float lag = filter->block.samples.duration - filter->block.fieldTimes; /* the mean time, by CloseBlock */
+    float *const mean = filter->block.fieldSum; /* Σ m_k / n, by CloseBlock */
     float first[3];
     LabanVectorCross(first, rate, mean);
     LabanVectorAxpy(mean, -lag, first, 3); /* m - ω × (lag m) */
     LabanVectorRotate(out, filter->strapdown, mean, false);
 }
 
-/* The first reading: the strapdown frame starts level (its roll and pitch), and the
- * heading from the first reading's field (nullable; else 0 until the first field). */
-static void Start(LabanFilter *const filter, const float *const accelerometer, const float *const field) {
-    if (!LabanLevelUprightTo(filter->strapdown, accelerometer, NULL)) {
-        return; /* a zero or downward reading (the strapdown stays the identity): wait for another */
-    }
-    if (field != NULL) {
-        float level[3];
-        LabanVectorRotate(level, filter->strapdown, field, false);
-        LabanLevelTurnTo(filter->heading, -LabanLevelAtan2(level[1], level[0]));
-    }
-    LabanVectorRotate(filter->accelStage[0], filter->strapdown, accelerometer, false);
-    memcpy(filter->accelStage[1], filter->accelStage[0], sizeof filter->accelStage[1]);
-    filter->accelCount = 1.0f;
-    filter->initialised = true;
-}
-
 /* Inclination: gravity in I low-passed by two stages; writes the correction's change
- * (a rotation vector in I, rad) once the start-up is over, else zero. */
-static void CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
+ * (a rotation vector in I, rad) and returns whether it is a word on the bias (once the
+ * start-up is over). */
+static bool CorrectInclination(LabanFilter *const filter, const float *const accel, const float dt,
                                float *const drift) {
     /* drift: float[2], the change's (x, y); its z is 0. At start-up the blocks are
-     * averaged by their samples (a block of n weighs n), as single readings would be. */
+     * averaged (each block the same time, and so the same samples, as the others). */
     /* Each stage has half the time constant; at rest the shorter of the two. */
     const float motionRate = filter->coefficients.accelStageRate;
     const float restRate = 2.0f / REST_ACCEL_TIME_CONSTANT;
     const float rate = filter->half.still && restRate > motionRate ? restRate : motionRate; /* the last block's verdict */
-    const float samples = filter->block.samples.count;
     float *const first = filter->accelStage[0];
     float *const second = filter->accelStage[1];
     bool startUp;
-    const float k = LabanLevelGain(dt, rate, filter->accelCount / samples, &startUp);
+    const float k = LabanLevelGain(dt, rate, filter->accelCount, &startUp);
     LabanVectorBlend(first, accel, k, 3);
     /* At start-up the first stage is the average of all blocks so far; a second average
      * of those averages would keep the first readings' weight for longer. */
     LabanVectorBlend(second, first, startUp ? 1.0f : k, 3);
-    LabanVectorAddScalar(&filter->accelCount, samples);
+    LabanVectorAddScalar(&filter->accelCount, 1.0f);
     memcpy(drift, filter->correction, sizeof filter->correction); /* unchanged if no upright exists */
     (void)LabanLevelUprightTo(filter->inclination, second, filter->correction);
-    if (!startUp && filter->accelCount / samples * dt * rate > 2.0f) {
-        LabanVectorSubtract(drift, filter->correction, drift, 2);
-    } else {
-        LabanVectorClear(drift, 2);
-    }
+    LabanVectorSubtract(drift, filter->correction, drift, 2);
+    return !startUp && filter->accelCount * dt * rate > 2.0f;
 }
 
 /* True when the field (its horizontal and vertical parts in the level frame, µT) is
@@ -149,17 +127,19 @@ static bool Near(const LabanFilter *const filter, const float *const field, cons
  * since it became steady (within the tolerance of that mean), with the turn of the
  * body meanwhile. */
 static void FollowCandidate(LabanFilter *const filter, const bool follow, const float dt) {
-    if (follow && filter->candidateCount > 0.0f && Near(filter, filter->fieldSmooth, filter->candidate)) {
+    /* None yet: the candidate (0, 0) is near no field. */
+    if (follow && Near(filter, filter->fieldSmooth, filter->candidate)) {
         LabanVectorAddScalar(&filter->steadyTime, dt);
-        LabanVectorAddScalar(&filter->steadyTurn, sqrtf(filter->rateSquare) * dt);
-        LabanVectorAddScalar(&filter->candidateCount, 1.0f);
-        LabanVectorBlend(filter->candidate, filter->fieldSmooth, 1.0f / filter->candidateCount, 2);
+        /* the block's mean rate (less the bias): CorrectHeading's block, closed (a first
+         * field, from an open block, finds no candidate to follow) */
+        LabanVectorAddScalar(&filter->steadyTurn, sqrtf(LabanVectorSquares(filter->block.sums.closed.rate, 3)) * dt);
     } else {
         filter->steadyTime = 0.0f;
         filter->steadyTurn = 0.0f;
-        filter->candidateCount = 1.0f;
-        memcpy(filter->candidate, filter->fieldSmooth, sizeof filter->candidate);
+        filter->candidateCount = 0.0f; /* the mean starts again: a gain of 1 */
     }
+    LabanVectorAddScalar(&filter->candidateCount, 1.0f);
+    LabanVectorBlend(filter->candidate, filter->fieldSmooth, 1.0f / filter->candidateCount, 2);
 }
 
 /* Judges the field (its horizontal and vertical parts in the level frame, µT, smoothed,
@@ -170,11 +150,9 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
     const float smooth = LabanLevelGain(dt, 1.0f / INDICATOR_TIME_CONSTANT, filter->smoothCount, NULL);
     LabanVectorAddScalar(&filter->smoothCount, 1.0f);
     LabanVectorBlend(filter->fieldSmooth, field, smooth, 2);
-    if (!filter->fieldSeen) {
-        memcpy(filter->reference, filter->fieldSmooth, sizeof filter->reference);
-        filter->fieldSeen = true;
-    }
-    /* The first readings form the reference. */
+    filter->fieldSeen = true;
+    /* The first readings form the reference (the first one through the blend at the
+     * end, with a gain of 1). */
     const bool forming = !filter->fieldProven && filter->headingTime < HEADING_WARM_UP;
     const bool matches = forming || Near(filter, filter->fieldSmooth, filter->reference);
     /* A disturbed field, or any before a reference is proven, is a candidate: steady for
@@ -191,8 +169,8 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
             filter->magDisturbed = true;
             return false;
         }
-        /* A new field: the reference, and the heading starts again. */
-        memcpy(filter->reference, filter->candidate, sizeof filter->reference);
+        /* A new field: the reference (through the blend below, with a gain of 1 from a
+         * count of 0), and the heading starts again. */
         filter->magCount = 0.0f;
         filter->headingTime = 0.0f;
         filter->steadyTime = 0.0f;
@@ -206,71 +184,76 @@ LABAN_NOINLINE static bool AcceptField(LabanFilter *const filter, const float *c
 }
 
 /* Heading: the block's field turned into I and levelled; writes the heading
- * correction's drift (a turn about Up, seen in I, rad) for the bias, or leaves it zero. */
-LABAN_NOINLINE static void CorrectHeading(LabanFilter *const filter, const float *const fieldInertial, const bool still,
-                                          float *const drift) {
+ * correction's drift (a turn about Up, seen in I, rad) and returns true when it is a
+ * word on the bias (settled, from a proven field). */
+LABAN_NOINLINE static bool CorrectHeading(LabanFilter *const filter, const float *const fieldInertial,
+                                          const float fields, float *const drift) {
+    /* fields: how many readings fieldInertial is the mean of */
     const LabanFilterCoefficients *const c = &filter->coefficients;
-    const float *const h = filter->heading;
     const float dt = filter->fieldTime;
-    float level[3];
-    LabanVectorRotate(level, filter->inclination, fieldInertial, false);
-    /* The level field's horizontal part turned by the heading: the turn about Up (w, z)
-     * by its angle's cosine and sine. */
-    float turn[2]; /* (w² - z², 2wz): the heading's turn composed with itself */
-    LabanLevelTurnProduct(turn, h, h, 2);
-    float horizontal[2]; /* north, west */
-    LabanLevelTurnProduct(horizontal, turn, level, 2);
+    const bool still = filter->half.still;
+    filter->fieldTime = 0.0f;
+    /* The field in the magnetic frame the heading makes of the level one: turned by
+     * heading ⊗ inclination, I -> magnetic NWU: (north, west, up). */
+    float toMagnetic[4];
+    LabanLevelTurnProduct(toMagnetic, filter->heading, filter->inclination, 4);
+    float magnetic[3];
+    LabanVectorRotate(magnetic, toMagnetic, fieldInertial, false);
+    const float *const horizontal = magnetic; /* north, west */
     const float horizontal2 = LabanVectorSquares(horizontal, 2);
-    const float norm2 = horizontal2 + level[2] * level[2];
-    if (!(horizontal2 > 1e-6f * norm2) || !isfinite(norm2)) {
-        return;
+    const float norm2 = horizontal2 + magnetic[2] * magnetic[2];
+    if (!(horizontal2 > 1e-6f * norm2)) { /* also false for an infinite or NaN field (inf > inf) */
+        return false;
     }
-    const float field[2] = {sqrtf(horizontal2), level[2]};
+    const float field[2] = {sqrtf(horizontal2), magnetic[2]};
     if (!AcceptField(filter, field, dt)) {
-        return;
+        return false;
     }
     const bool warm = filter->headingTime >= HEADING_WARM_UP;
-    /* Settled, an error beyond the limit counts as the limit. */
-    const float error =
-        LabanLevelHeadingError(horizontal[0], horizontal[1], warm ? c->headingLimit : (float)INFINITY);
+    /* The error e (the field's angle west of north) as the measure 4·tan(e/4), within
+     * e³/48 of e (0.06 % at 10°, 4 for π at 180°), by the half angle's cosine as in
+     * LabanLevelUprightTo, no atan2: tan(e/4) = west / (|h| + north + √(2|h| (|h| + north))).
+     * Settled, an error beyond the limit counts as the limit. */
+    const float sum = field[0] + horizontal[0]; /* >= 0: the rounded √ is never below |north| */
+    const float denominator = sum + sqrtf((field[0] + field[0]) * sum);
+    const float quarter = denominator > 0.0f ? horizontal[1] / denominator : 1.0f; /* exactly south: 180° */
+    const float error = LabanLevelClamp(4.0f * quarter, warm ? c->headingLimit : (float)INFINITY);
     bool startUp;
-    const float fields = filter->block.fieldCount;
     const float gain = LabanLevelGain(dt, still ? c->restMagRate : c->magRate, filter->magCount / fields, &startUp);
     const float change = -gain * error;
+    /* The step: the turn by 4·atan(change/4), the measure's inverse (by e itself when the
+     * gain is 1). */
     float step[2];
-    LabanLevelTurnTo(step, change);
-    LabanLevelCompose(filter->heading, step, filter->heading);
+    LabanLevelTurnBy(step, change);
+    float heading[2]; /* the step composed with the heading, kept at unit length (rounding shrinks it) */
+    LabanLevelTurnProduct(heading, step, filter->heading, 2);
+    LabanVectorUnitStep(heading, 2);
+    memcpy(filter->heading, heading, sizeof heading);
     LabanVectorAddScalar(&filter->magCount, fields);
     LabanVectorAddScalar(&filter->headingTime, dt);
-    if (warm && !startUp && filter->fieldProven) {
-        /* A turn about Up, seen in I: Up turned back by the inclination. */
-        const float up[3] = {0.0f, 0.0f, change};
-        LabanVectorRotate(drift, filter->inclination, up, true);
+    if (!(warm && !startUp && filter->fieldProven)) {
+        return false;
     }
+    /* A turn about Up, seen in I: Up turned back by the inclination. */
+    const float up[3] = {0.0f, 0.0f, change};
+    LabanVectorRotate(drift, filter->inclination, up, true);
+    return true;
 }
 
-/* The Kalman gain of one word on the bias, a correction's drift (rad in I over the
- * block) against noise `noise2` ((rad/s)²), and the variance reduced by the share of the
- * three axes it tells about; no word (0) when the drift is zero. */
-static float BiasGain(LabanFilter *const filter, const float *const drift, const float noise2, const float share) {
-    /* Zero (+0 or -0) in all three: their bits but the sign's, without float compares. */
-    uint32_t bits = 0;
-    for (size_t i = 0; i < 3; i++) {
-        uint32_t word;
-        memcpy(&word, &drift[i], sizeof word);
-        bits |= word << 1;
-    }
-    if (bits == 0) {
-        return 0.0f;
-    }
+/* One word on the bias, a correction's drift (rad in I over the block) against noise
+ * `noise2` ((rad/s)²): its Kalman gain times the drift added into `sum`, the variance
+ * reduced by the share of the three axes it tells about; returns the gain. */
+static float BiasWord(LabanFilter *const filter, float *const sum, const float *const drift, const float noise2,
+                      const float share) {
     const float gain = filter->biasVariance / (filter->biasVariance + noise2);
     filter->biasVariance *= 1.0f - share * gain;
+    LabanVectorAxpy(sum, gain, drift, 3);
     return gain;
 }
 
 /* The first half of a block's corrections, when it closes: inclination and rest. The
- * block's sums of turns are spent here; their place keeps the block's mean rate (less the bias)
- * and field for the second half. */
+ * block's sums of turns are spent here; their place keeps the block's mean rate (less the
+ * bias) for the second half, and the field's sums become its means. */
 static void CloseBlock(LabanFilter *const filter) {
     LABAN_STAGE(LABAN_STAGE_ACCELEROMETER);
     LabanFilterHalf *const half = &filter->half;
@@ -292,18 +275,17 @@ static void CloseBlock(LabanFilter *const filter) {
     float *const rate = filter->block.sums.closed.rate;
     LabanVectorScale(rate, inverse, block->sum[LABAN_STILLNESS_GYROSCOPE], 3);
     LabanVectorSubtract(rate, rate, filter->bias, 3);
-    const float rateSquare = LabanVectorSquares(rate, 3);
-    LabanVectorBlend(&filter->rateSquare, &rateSquare, LabanLevelSteadyGain(dt, 1.0f / RATE_TIME_CONSTANT), 1);
     float push[3];
     LabanVectorSubtract(push, accel, filter->accelStage[1], 3);
     half->push2 = LabanVectorSquares(push, 3);
-    CorrectInclination(filter, accel, dt, half->accelDrift);
+    half->accelWord = CorrectInclination(filter, accel, dt, half->accelDrift);
 
     LABAN_STAGE(LABAN_STAGE_REST);
     (void)LabanStillnessUpdateBlock(&filter->rest, block);
     if (filter->block.fieldCount > 0.0f) {
-        LabanVectorScale(filter->block.sums.closed.field, 1.0f / filter->block.fieldCount, filter->block.fieldSum, 3);
-        LabanStillnessUpdateField(&filter->rest, filter->block.sums.closed.field);
+        /* the fields' mean and their times' mean in place of their sums (FieldIntoInertial) */
+        LabanVectorMultiplyBy(filter->block.fieldSum, 1.0f / filter->block.fieldCount, 4);
+        LabanStillnessUpdateField(&filter->rest, filter->block.fieldSum);
     }
     half->still = LabanStillnessIsStill(&filter->rest);
     half->pending = true;
@@ -316,12 +298,12 @@ static void FinishBlock(LabanFilter *const filter) {
     LabanFilterHalf *const half = &filter->half;
     const float dt = filter->block.samples.duration;
     const float *const rate = filter->block.sums.closed.rate; /* the bias has not changed since */
-    float magDrift[3] = {0.0f, 0.0f, 0.0f};
+    float magDrift[3];
+    bool magWord = false;
     if (filter->block.fieldCount > 0.0f) {
         float field[3];
         FieldIntoInertial(filter, field, rate);
-        CorrectHeading(filter, field, half->still, magDrift);
-        filter->fieldTime = 0.0f;
+        magWord = CorrectHeading(filter, field, filter->block.fieldCount, magDrift);
     }
 
     LABAN_STAGE(LABAN_STAGE_BIAS);
@@ -336,34 +318,32 @@ static void FinishBlock(LabanFilter *const filter) {
         filter->biasVariance = (1.0f - k) * (1.0f - k) * filter->biasVariance + k * k * noise;
     } else if (dt > 0.0f) {
         LabanVectorAddScalar(&filter->biasVariance, c->biasWalk2 * dt);
-        if (!(filter->biasVariance < c->biasVariance0)) {
-            filter->biasVariance = c->biasVariance0; /* at most the uncertainty before any rest */
-        }
+        /* at most the uncertainty before any rest (the variance is never negative) */
+        filter->biasVariance = LabanLevelClamp(filter->biasVariance, c->biasVariance0);
         const float inverseDt = 1.0f / dt;
         const float noise2 = c->biasNoise2 * inverseDt;
-        const float accelDrift[3] = {half->accelDrift[0], half->accelDrift[1], 0.0f};
         /* The accelerometer tells about the two axes across gravity, the field about the
          * third: their gains one after the other, their drifts so weighted turned into the
          * body at once, each axis's word limited to the gains' share of the limit. */
-        const float accelGain = BiasGain(filter, accelDrift, noise2 * (1.0f + half->push2 * c->inversePush2), 2.0f / 3.0f);
-        const float magGain = BiasGain(filter, magDrift, noise2, 1.0f / 3.0f);
-        float drift[3];
+        float drift[3] = {0.0f, 0.0f, 0.0f};
+        float gains = 0.0f;
+        if (half->accelWord) {
+            gains = BiasWord(filter, drift, half->accelDrift, noise2 * (1.0f + half->push2 * c->inversePush2), 2.0f / 3.0f);
+        }
+        if (magWord) {
+            gains += BiasWord(filter, drift, magDrift, noise2, 1.0f / 3.0f);
+        }
         float body[3];
-        LabanVectorScale(drift, accelGain, accelDrift, 3);
-        LabanVectorAxpy(drift, magGain, magDrift, 3);
         LabanVectorRotate(body, filter->strapdown, drift, true);
-        const float limit = (accelGain + magGain) * c->biasLimit;
+        const float limit = gains * c->biasLimit;
         for (size_t i = 0; i < 3; i++) {
             filter->bias[i] += LabanLevelClamp(-body[i] * inverseDt, limit);
         }
     }
-    /* One Newton step for 1/|q| keeps the strapdown a unit quaternion (each step grows
-     * it by θ²/8); a full normalisation if it ever strays. */
+    /* The strapdown back to a unit quaternion once a block (each step grows it by |g|²,
+     * θ²/4 for a sample's turn θ): a square root and a division, whatever it strayed by. */
     float *const q = filter->strapdown;
-    const float norm2 = LabanVectorSquares(q, 4);
-    const float stray = fabsf(norm2 - 1.0f); /* a float: avr-libc's fabsf is fabs, a double */
-    /* the first: LabanVectorUnitStep's */
-    LabanVectorMultiplyBy(q, stray < 0.01f ? 1.5f - 0.5f * norm2 : 1.0f / sqrtf(norm2), 4);
+    LabanVectorMultiplyBy(q, 1.0f / sqrtf(LabanVectorSquares(q, 4)), 4);
     memset(&filter->block, 0, sizeof filter->block);
     half->pending = false;
 }
@@ -379,9 +359,8 @@ static void Integrate(LabanFilter *const filter, const float *const gyro, const 
     float *const q = filter->strapdown;
     float *const v = &q[1];
     float h[3];
-    for (size_t i = 0; i < 3; i++) {
-        h[i] = (gyro[i] - filter->bias[i]) * half;
-    }
+    LabanVectorSubtract(h, gyro, filter->bias, 3);
+    LabanVectorMultiplyBy(h, half, 3);
     LabanVectorAdd(filter->block.sums.open.angle, h, 3); /* Φ/2 += h */
     LabanVectorMultiplyBy(h, 1.0f + LabanVectorSquares(h, 3) * (1.0f / 3.0f), 3); /* g */
     float turn[3];
@@ -417,26 +396,39 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
     LABAN_STAGE(LABAN_STAGE_STRAPDOWN);
     const float halfDt = 0.5f * dt;
     if (!filter->initialised) {
-        Start(filter, accel, hasField ? field : NULL);
-        if (!filter->initialised) {
-            return;
+        /* The first reading: the strapdown frame starts level (its roll and pitch). The
+         * blocks do the rest: the first block's gravity enters with a gain of 1
+         * (LabanLevelGain averages at first), and so does the first field, on its own
+         * sample (below). */
+        if (!LabanLevelUprightTo(filter->strapdown, accel, NULL)) {
+            return; /* a zero or downward reading (the strapdown stays the identity): wait for another */
         }
+        filter->initialised = true;
     } else {
         Integrate(filter, gyro, halfDt);
     }
     Accumulate(filter, gyro, accel, dt);
     LabanVectorAddScalar(&filter->fieldTime, dt);
-    if (hasField) {
+    const bool firstField = hasField && !filter->fieldSeen;
+    if (hasField && !firstField) {
         LabanVectorAdd(filter->block.fieldSum, field, 3);
         LabanVectorAddScalar(&filter->block.fieldTimes, filter->block.samples.duration);
         LabanVectorAddScalar(&filter->block.fieldCount, 1.0f);
     }
     /* A block ends at the sample nearest correctionInterval (half a sample early, so
-     * that float rounding of the summed dt never decides), and at once on the first
-     * field, so that the field's reference forms from the start. */
-    if (filter->block.samples.duration + halfDt >= filter->coefficients.correctionInterval ||
-        (filter->block.fieldCount > 0.0f && !filter->fieldSeen)) {
+     * that float rounding of the summed dt never decides). */
+    if (filter->block.samples.duration + halfDt >= filter->coefficients.correctionInterval) {
         CloseBlock(filter);
+    }
+    if (firstField) {
+        /* The first field (not summed): the reference and the heading form from it at
+         * once, on its own sample, with a gain of 1. */
+        LABAN_STAGE(LABAN_STAGE_MAGNETOMETER);
+        float inertial[3];
+        float none[3]; /* no drift before the heading has settled */
+        LabanVectorRotate(inertial, filter->strapdown, field, false);
+        CorrectHeading(filter, inertial, 1.0f, none);
+        LabanStillnessUpdateField(&filter->rest, field);
     }
     LABAN_STAGE(LABAN_STAGE_UPDATE);
 }
@@ -444,15 +436,21 @@ void LabanFilterUpdate(LabanFilter *const filter, const LabanVector3 *const gyro
 LabanQuaternion LabanFilterGetQuaternion(const LabanFilter *const filter) {
     float turn[2];
     float product[4];
-    float q[4];
+    LabanQuaternion unit; /* four floats in a row (w, x, y, z), as a LabanVector3 is three: written in place */
+    float *const q = &unit.w;
     /* The turns' product as it is: the Newton step below scales the whole quaternion to
      * unit length (the strapdown's norm grows by up to 1e-5 within a block; the two unit
      * turns' product is a rounding away from it). */
     LabanLevelTurnProduct(turn, filter->coefficients.declinationTurn, filter->heading, 2);
-    LabanVectorMultiply(product, filter->inclination, filter->strapdown);
+    /* inclination ⊗ strapdown: w = a_w b_w - a_v · b_v, v = a_v × b_v + a_w b_v + b_w a_v */
+    const float *const a = filter->inclination;
+    const float *const b = filter->strapdown;
+    LabanVectorCross(&product[1], &a[1], &b[1]);
+    product[0] = a[0] * b[0] - LabanVectorDot(&a[1], &b[1], 3);
+    LabanVectorAxpy(&product[1], a[0], &b[1], 3);
+    LabanVectorAxpy(&product[1], b[0], &a[1], 3);
     LabanLevelTurnProduct(q, turn, product, 4);
     LabanVectorUnitStep(q, 4);
-    const LabanQuaternion unit = {q[0], q[1], q[2], q[3]};
     return unit;
 }
 

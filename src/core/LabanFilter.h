@@ -177,8 +177,9 @@ typedef struct {
 
 /** What a block's first half of the corrections leaves for the second (the next sample). */
 typedef struct {
-    float accelDrift[2]; /**< the inclination correction's change, a rotation vector in I (x, y), rad */
+    float accelDrift[3]; /**< the inclination correction's change, a rotation vector in I (x, y, 0), rad */
     float push2;         /**< |accelerometer in I - gravity|², (m/s²)² */
+    bool accelWord;      /**< accelDrift is a word on the bias (the inclination's start-up is over) */
     bool still;
     bool pending;        /**< the second half is still to run (the block's sums are kept for it) */
 } LabanFilterHalf;
@@ -193,11 +194,10 @@ typedef struct {
         } open;                   /**< while the block is summed */
         struct {
             float rate[3];  /**< the block's mean gyroscope less the bias, rad/s */
-            float field[3]; /**< its mean field, µT (when it has one) */
         } closed;           /**< between the block's two halves (no sample is summed then) */
     } sums;
-    float fieldSum[3]; /**< Σ field over the block, body frame, µT */
-    float fieldTimes;  /**< Σ of each field's time within the block, s */
+    float fieldSum[3]; /**< Σ field over the block, body frame, µT; its mean once the block closes */
+    float fieldTimes;  /**< Σ of each field's time within the block, s; their mean once it closes */
     float fieldCount;  /**< fields in fieldSum */
 } LabanFilterBlock;
 
@@ -212,14 +212,13 @@ typedef struct {
     LabanFilterHalf half;
     float fieldTime;        /**< s since the last field was used */
     float biasVariance;     /**< (rad/s)² */
-    float accelCount;       /**< corrections so far (start-up gains fall as 1/n) */
+    float accelCount;       /**< blocks so far (start-up gains fall as 1/n) */
     float magCount;         /**< fields used since the heading (re)started */
     float headingTime;      /**< s of fields used since then */
     float smoothCount;      /**< fields smoothed so far */
     float candidateCount;   /**< fields in the candidate's mean */
     float steadyTime;       /**< s the field has stayed with the candidate */
     float steadyTurn;       /**< rad the body has turned meanwhile */
-    float rateSquare;       /**< (rad/s)², the block's mean rate squared, low-passed over 0.25 s */
     float heading[2];       /**< level -> magnetic NWU: the turn about Up (w, z) */
     float fieldSmooth[2];   /**< µT, the field's horizontal and vertical parts (level frame), smoothed for judging it */
     float reference[2];     /**< µT, the field taken as undisturbed, the same parts */

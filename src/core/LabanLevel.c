@@ -16,22 +16,23 @@
 bool LabanLevelUprightTo(float *const q, const float *const v, float *const correction) {
     const float norm = sqrtf(LabanVectorSquares(v, 3));
     const float sum = norm + v[2];
-    q[1] = 0.0f;
-    q[2] = 0.0f;
     q[3] = 0.0f;
-    if (!(norm > 0.0f) || !(sum > 1e-3f * norm) || !isfinite(norm)) {
+    /* Also false for a zero v (0 > 0), an infinite one (inf > inf) and NaN. */
+    if (!(sum > 1e-3f * norm)) {
         q[0] = 1.0f;
+        q[1] = 0.0f;
+        q[2] = 0.0f;
         return false;
     }
-    const float inverse = 1.0f / sqrtf(2.0f * norm * sum);
-    q[0] = sum * inverse;
-    q[1] = v[1] * inverse;
-    q[2] = -v[0] * inverse;
+    q[0] = sum;
+    q[1] = v[1];
+    q[2] = -v[0];
+    LabanVectorMultiplyBy(q, 1.0f / sqrtf(2.0f * norm * sum), 3);
     if (correction != NULL) {
-        /* 1/|v| = 2 (|v| + v_z) inverse²: no second division. */
-        const float toUnit = 2.0f * sum * inverse * inverse;
-        correction[0] = v[1] * toUnit;
-        correction[1] = -v[0] * toUnit;
+        /* (v_y, -v_x) / |v| = 2 w (x, y): the rotation's sine times its axis. */
+        const float twice = q[0] + q[0];
+        correction[0] = q[1] * twice;
+        correction[1] = q[2] * twice;
     }
     return true;
 }
@@ -63,9 +64,32 @@ LabanQuaternion LabanLevelTurnAboutUp(const LabanQuaternion turn, const LabanQua
     return result;
 }
 
+void LabanLevelTurnBy(float *const turn, const float change) {
+    /* (cos, sin) of the half angle 2·atan(u) from its half's tangent u = change/4. */
+    const float u = 0.25f * change;
+    const float u2 = u * u;
+    turn[0] = 1.0f - u2;
+    turn[1] = u + u;
+    LabanVectorMultiplyBy(turn, 1.0f / (1.0f + u2), 2);
+}
+
 LABAN_NOINLINE void LabanLevelTurnTo(float *const turn, const float angle) {
-    /* The half angle's cosine and sine (LabanAngle: no libm). */
-    LabanAngleSinCos(angle * (0.5f * LABAN_DEGREES_PER_RADIAN), &turn[1], &turn[0]);
+    /* The turn by x = angle/2^k, |x| <= 1/16, doubled k times ((w + iz)² turns twice as
+     * far): LabanLevelTurnBy of 4·tan(x/4) = x (1 + x²/48), within x⁴/3840 (4e-9) of it.
+     * An infinity stops halving and gives NaN. */
+    float x = angle;
+    uint8_t doublings = 0;
+    while ((x > 0.0625f || x < -0.0625f) && doublings < 128u) {
+        x *= 0.5f;
+        doublings++;
+    }
+    LabanLevelTurnBy(turn, x * (1.0f + x * x * (1.0f / 48.0f)));
+    for (; doublings > 0u; doublings--) {
+        float twice[2];
+        LabanLevelTurnProduct(twice, turn, turn, 2);
+        turn[0] = twice[0];
+        turn[1] = twice[1];
+    }
 }
 
 LabanQuaternion LabanLevelTurn(const float angle) {
@@ -75,20 +99,8 @@ LabanQuaternion LabanLevelTurn(const float angle) {
     return q;
 }
 
-void LabanLevelCompose(float *const out, const float *const a, const float *const b) {
-    float product[2];
-    LabanLevelTurnProduct(product, a, b, 2);
-    LabanVectorUnitStep(product, 2);
-    out[0] = product[0];
-    out[1] = product[1];
-}
-
 float LabanLevelAtan2(const float y, const float x) {
     return LabanAngleAtan2(y, x) * LABAN_RADIANS_PER_DEGREE;
-}
-
-float LabanLevelHeadingError(const float x, const float y, const float limit) {
-    return LabanLevelClamp(LabanLevelAtan2(y, x), limit);
 }
 
 LABAN_NOINLINE float LabanLevelClamp(const float x, const float limit) {

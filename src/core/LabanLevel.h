@@ -44,27 +44,25 @@ LabanQuaternion LabanLevelTurnAboutUp(LabanQuaternion turn, LabanQuaternion q);
 
 /**
  * The turn by `angle` (rad, counter-clockwise seen from above) about Up, as (w, z) in
- * turn[0..1]: the half angle's cosine and sine (LabanAngleSinCos, no libm call).
+ * turn[0..1]: the half angle's cosine and sine, without a trigonometric function (the
+ * turn by angle/2^k from LabanLevelTurnBy, doubled k times: within about 2^k·6e-8 rad,
+ * 4e-6 rad at π).
  */
 void LabanLevelTurnTo(float *turn, float angle);
+
+/**
+ * The turn about Up, (w, z) in turn[0..1], by 4·atan(change/4) (change in rad): within
+ * change³/48 of a turn by `change` (3e-5 rad at 10°), unit length without a square
+ * root: (1 - u², 2u) / (1 + u²), u = change/4. A correction by the error measure
+ * 4·tan(e/4) of an angle e turns by e itself.
+ */
+void LabanLevelTurnBy(float *turn, float change);
 
 /** The turn by `angle` (rad) about Up as a quaternion (w, 0, 0, z). */
 LabanQuaternion LabanLevelTurn(float angle);
 
-/**
- * a ⊗ b for two turns about Up, each (w, z), into out (may alias a or b), scaled back
- * to unit length by one Newton step (rounding shrinks a product by about 1e-8).
- */
-void LabanLevelCompose(float *out, const float *a, const float *b);
-
 /** atan2(y, x) in rad, every quadrant (LabanAngleAtan2 in degrees, scaled; no libm call). */
 float LabanLevelAtan2(float y, float x);
-
-/**
- * The field's heading error, rad: atan2(y, x) of its horizontal part (x north, y
- * west), clamped to ±limit (rad; INFINITY for none).
- */
-float LabanLevelHeadingError(float x, float y, float limit);
 
 /** x clamped to [-limit, limit] (limit >= 0; INFINITY for none): the estimators' limits share it. */
 float LabanLevelClamp(float x, float limit);

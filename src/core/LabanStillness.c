@@ -44,11 +44,10 @@ void LabanStillnessBlockClear(LabanStillnessBlock *const block) { memset(block, 
 void LabanStillnessAccumulate(LabanStillnessBlock *const block, const float *const gyroscope,
                               const float *const accelerometer, const float dt) {
     LabanVectorAddScalar(&block->duration, dt);
-    const float *const reading[2] = {gyroscope, accelerometer};
-    for (size_t sensor = 0; sensor < 2; sensor++) {
-        LabanVectorAdd(block->sum[sensor], reading[sensor], 3);
-        LabanVectorAddScalar(&block->squares[sensor], LabanVectorSquares(reading[sensor], 3));
-    }
+    LabanVectorAdd(block->sum[LABAN_STILLNESS_GYROSCOPE], gyroscope, 3);
+    LabanVectorAddScalar(&block->squares[LABAN_STILLNESS_GYROSCOPE], LabanVectorSquares(gyroscope, 3));
+    LabanVectorAdd(block->sum[LABAN_STILLNESS_ACCELEROMETER], accelerometer, 3);
+    LabanVectorAddScalar(&block->squares[LABAN_STILLNESS_ACCELEROMETER], LabanVectorSquares(accelerometer, 3));
     LabanVectorAddScalar(&block->count, 1.0f);
 }
 
@@ -91,11 +90,10 @@ bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStilln
      * in them. */
     bool averaging;
     const float alpha = LabanLevelGain(dt, c->meanRate, detector->blocks, &averaging);
-    if (averaging) {
-        LabanVectorAddScalar(&detector->blocks, 1.0f);
-    }
+    LabanVectorAddScalar(&detector->blocks, 1.0f);
     /* before the first block it counts nothing: no field has been seen */
     LabanVectorAddScalar(&detector->sinceField, dt);
+    /* The first block's deviations are from the zero means (gravity among them): not quiet. */
     bool quiet = true;
     for (size_t sensor = 0; sensor < 2; sensor++) {
         const float deviation = DeviationThenFollow(detector->mean[sensor], block->sum[sensor],
@@ -103,12 +101,6 @@ bool LabanStillnessUpdateBlock(LabanStillness *const detector, const LabanStilln
         if (!(deviation < c->threshold2[sensor])) {
             quiet = false;
         }
-    }
-    if (!detector->initialised) {
-        detector->initialised = true;
-        detector->blocks = 1.0f;
-        detector->quietTime = 0.0f;
-        return false;
     }
     const float *const accelMean = detector->mean[LABAN_STILLNESS_ACCELEROMETER];
     const float *const gyroMean = detector->mean[LABAN_STILLNESS_GYROSCOPE];

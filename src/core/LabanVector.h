@@ -25,7 +25,7 @@ extern "C" {
 /** x[i] = 0 for i < n. */
 void LabanVectorClear(float *x, uint8_t n);
 
-/** y[i] += x[i] for i < n. */
+/** y[i] += x[i] for i < n (x may be y: doubles it). */
 void LabanVectorAdd(float *y, const float *x, uint8_t n);
 
 /**
@@ -72,9 +72,6 @@ void LabanVectorCross(float *out, const float *a, const float *b);
 
 /** True when all n values are finite. */
 bool LabanVectorIsFinite(const float *x, uint8_t n);
-
-/** out = a ⊗ b, quaternions (w, x, y, z) (out may not alias a or b): 16 products, 12 sums. */
-void LabanVectorMultiply(float *out, const float *a, const float *b);
 
 /**
  * out = v rotated by the unit quaternion q (inverse = false), or by its inverse
