@@ -79,6 +79,12 @@ LABAN_NOINLINE static void Wait(const LabanDevice *const device, const uint16_t 
     device->io->delay(device->io->context, milliseconds);
 }
 
+/** *counter += amount. Out of line: on the AVR a 32-bit field at a constant address
+ *  takes 40 bytes to update in place, a call 10. */
+LABAN_NOINLINE static void Add32(uint32_t *const counter, const uint32_t amount) {
+    *counter += amount;
+}
+
 /** Whether `now` has reached `due` (wrap-around safe for spans under 35 minutes). */
 static bool Reached(const uint32_t now, const uint32_t due) {
     return (int32_t)(now - due) >= 0;
@@ -527,7 +533,7 @@ LABAN_NOINLINE static void ProcessSample(LabanDevice *const device, const uint8_
     LabanVector3 readings[3];
     const bool withField = CalibratedReadings(device, packet, readings);
     LabanFilterUpdate(&device->filter, &readings[0], &readings[1], &readings[2], device->dt);
-    device->sample++;
+    Add32(&device->sample, 1);
     SampleOutput(device, packet, withField);
 }
 
@@ -560,8 +566,8 @@ LABAN_NOINLINE static void FifoOverflowed(LabanDevice *const device, const uint3
     const float elapsed = (float)(now - device->lastDrain) * 1e-6f;
     const uint32_t lost = (uint32_t)(elapsed / device->dt + 0.5f);
     device->counters.fifoOverflows++;
-    device->counters.lost += lost;
-    device->sample += lost;
+    Add32(&device->counters.lost, lost);
+    Add32(&device->sample, lost);
     if (LabanSensorsResetFifo(&device->io->i2c, &device->setup) != LABAN_SENSORS_OK) {
         BusError(device);
     }
@@ -675,6 +681,6 @@ LABAN_NOINLINE void LabanDevicePoll(LabanDevice *const device) {
     const bool worked = ServeFifo(device, start);
     ServeStat(device, start);
     if (worked) {
-        device->busy += LabanDeviceNow(device) - start;
+        Add32(&device->busy, LabanDeviceNow(device) - start);
     }
 }
