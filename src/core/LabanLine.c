@@ -24,7 +24,12 @@ static const char phrases[] LABAN_FLASH = "MPU6050\0"
                                           " register\0"
                                           "eeprom\0"
                                           "field\0"
-                                          " and \0";
+                                          " and \0"
+                                          "not \0"
+                                          "\0" /* 0x0D, a CR: no phrase */
+                                          " or \0"
+                                          "none\0"
+                                          "number\0";
 
 static void Put(LabanLine *const line, const char character) {
     line->checksum ^= (uint8_t)character;

@@ -45,7 +45,11 @@ extern "C" {
 #define LABAN_PHRASE_EEPROM "\x09"      /* "eeprom" */
 #define LABAN_PHRASE_FIELD "\x0A"       /* "field" */
 #define LABAN_PHRASE_AND "\x0B"         /* " and " */
-#define LABAN_PHRASES 11u
+#define LABAN_PHRASE_NOT "\x0C"         /* "not " */
+#define LABAN_PHRASE_OR "\x0E"          /* " or " (0x0D, a CR, is none) */
+#define LABAN_PHRASE_NONE "\x0F"        /* "none" */
+#define LABAN_PHRASE_NUMBER "\x10"      /* "number" */
+#define LABAN_PHRASES 16u
 
 /** Line types (docs/protocol.md); LABAN_LINE_PLAIN has no frame. */
 typedef enum LABAN_ENUM {
