@@ -390,8 +390,9 @@ void LabanDeviceBegin(LabanDevice *const device, const LabanDeviceIo *const io,
 /* --- sampling --------------------------------------------------------------------- */
 
 /** The last magnetometer reading in the body frame, µT, uncalibrated, into field[3]
- *  (by pointer: a LabanVector3 returned costs its copy on the AVR). */
-static void FieldInBody(const LabanDevice *const device, float *const field) {
+ *  (by pointer: a LabanVector3 returned costs its copy on the AVR). Out of line: the
+ *  MotionCal line and the calibration share it (10 B less). */
+LABAN_NOINLINE static void FieldInBody(const LabanDevice *const device, float *const field) {
     LabanAxisMapScaleCounts(&device->settings.magAxes, device->magCounts, device->magScale, field);
 }
 
