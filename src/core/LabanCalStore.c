@@ -113,7 +113,7 @@ void LabanCalStoreInitialise(LabanCalStore *const store, const LabanEeprom *cons
     store->job = JOB_NONE;
 }
 
-LABAN_NOINLINE LabanCalStoreReport LabanCalStoreLoad(LabanCalStore *const store, LabanCalibrationSet *const set) {
+LabanCalStoreReport LabanCalStoreLoad(LabanCalStore *const store, LabanCalibrationSet *const set) {
     store->job = JOB_NONE;
     LabanCalibrationSetDefaults(set);
     const LabanCalStoreReport report = Scan(store);

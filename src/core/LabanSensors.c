@@ -87,7 +87,7 @@ static LabanSensorsStatus Verify(const LabanI2c *const i2c, LabanSensorSetup *co
     return LABAN_SENSORS_OK;
 }
 
-LABAN_NOINLINE LabanSensorsStatus LabanSensorsConfigureImu(const LabanI2c *const i2c, LabanSensorSetup *const setup,
+LabanSensorsStatus LabanSensorsConfigureImu(const LabanI2c *const i2c, LabanSensorSetup *const setup,
                                             const LabanMpu6050Settings *const settings) {
     LabanMpu6050Settings noBypass = *settings;
     noBypass.i2cBypass = false;
