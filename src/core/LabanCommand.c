@@ -13,7 +13,6 @@
 static const char commandNames[] LABAN_FLASH = "MODE\0RATE\0OUT\0DECL\0CONF\0UNCAL\0HELP\0";
 static const char modeNames[] LABAN_FLASH = "att\0raw\0plot\0motioncal\0quiet\0";
 static const char calibrationPrefix[] LABAN_FLASH = "$LBCAL,";
-#define CALIBRATION_PREFIX_LENGTH 7
 
 static char Lower(const char character) {
     return (character >= 'A' && character <= 'Z') ? (char)(character - 'A' + 'a') : character;
@@ -69,8 +68,8 @@ LabanCommandInput LabanCommandPush(LabanCommandReader *const reader, const char 
     }
     reader->text[reader->length++] = character;
     reader->text[reader->length] = '\0';
-    if (reader->length == CALIBRATION_PREFIX_LENGTH &&
-        SameName(reader->text, CALIBRATION_PREFIX_LENGTH, calibrationPrefix)) {
+    if (reader->length == LABAN_COMMAND_CALIBRATION_PREFIX &&
+        SameName(reader->text, LABAN_COMMAND_CALIBRATION_PREFIX, calibrationPrefix)) {
         return LABAN_COMMAND_CALIBRATION;
     }
     return LABAN_COMMAND_MORE;

@@ -23,6 +23,9 @@ extern "C" {
 /** Longest command line, characters (the line end not counted). */
 #define LABAN_COMMAND_LENGTH 63
 
+/** Characters of `$LBCAL,`, the start of a calibration upload (LABAN_COMMAND_CALIBRATION). */
+#define LABAN_COMMAND_CALIBRATION_PREFIX 7
+
 /** What a character completed. */
 typedef enum LABAN_ENUM {
     LABAN_COMMAND_MORE = 0,     /**< nothing yet */

@@ -4,6 +4,7 @@
  *        EEPROM writes they start (docs/protocol.md).
  */
 #include <stddef.h>
+#include <string.h>
 
 #include "LabanDeviceInternal.h"
 #include "LabanText.h"
@@ -231,36 +232,38 @@ static void CalibrationCharacter(LabanDevice *const device, const char character
     }
 }
 
-/** A `$LBCAL,` line began: the rest goes to the parser as it arrives. */
-static void BeginCalibration(LabanDevice *const device) {
+/** A `$LBCAL,` line began: the rest goes to the parser as it arrives. Whether the
+ *  parser takes it from its start (the prefix given again): not while a save runs. */
+static bool BeginCalibration(LabanDevice *const device) {
     device->inCalibration = true;
     device->acked = 0;
+    device->calibrationFailed = device->saving; /* then the rest of the line is swallowed */
     if (device->saving) {
         Busy(device);
-        device->calibrationFailed = true; /* the rest of the line is swallowed */
-        return;
+        return false;
     }
-    device->calibrationFailed = false;
-    /* The reader and the parser share their memory: the prefix is copied out first. */
-    char prefix[LABAN_COMMAND_LENGTH];
-    const uint8_t length = device->input.command.length;
-    for (uint8_t index = 0; index < length; index++) {
-        prefix[index] = device->input.command.text[index];
-    }
-    LabanCalTextBegin(&device->input.calibrationText);
-    for (uint8_t index = 0; index < length; index++) {
-        CalibrationCharacter(device, prefix[index]);
-    }
+    return true;
 }
 
 void LabanDeviceCollectInput(LabanDevice *const device) {
     const LabanDeviceIo *const io = device->io;
-    for (uint8_t budget = CHARACTERS_PER_POLL; budget > 0 && !device->lineReady; budget--) {
-        const int16_t received = io->read(io->context);
-        if (received < 0) {
-            break;
+    /* A `$LBCAL,` just read, given to the parser again as if received (the reader and
+     * the parser share their memory): so CalibrationCharacter has this one caller and
+     * is inlined here (36 B less than the replay by a second call). */
+    char prefix[LABAN_COMMAND_CALIBRATION_PREFIX];
+    uint8_t replayed = sizeof prefix; /* none waiting */
+    for (uint8_t budget = CHARACTERS_PER_POLL; (budget > 0 || replayed < sizeof prefix) && !device->lineReady;) {
+        char character;
+        if (replayed < sizeof prefix) {
+            character = prefix[replayed++];
+        } else {
+            const int16_t received = io->read(io->context);
+            if (received < 0) {
+                break;
+            }
+            character = (char)received;
+            budget--;
         }
-        const char character = (char)received;
         if (device->inCalibration) {
             CalibrationCharacter(device, character);
             continue;
@@ -271,8 +274,10 @@ void LabanDeviceCollectInput(LabanDevice *const device) {
         } else if (input == LABAN_COMMAND_TOO_LONG) {
             LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,over 63 characters: ignored"));
             LabanCommandReaderClear(&device->input.command);
-        } else if (input == LABAN_COMMAND_CALIBRATION) {
-            BeginCalibration(device);
+        } else if (input == LABAN_COMMAND_CALIBRATION && BeginCalibration(device)) {
+            memcpy(prefix, device->input.command.text, sizeof prefix);
+            LabanCalTextBegin(&device->input.calibrationText);
+            replayed = 0;
         }
     }
 }
