@@ -561,7 +561,7 @@ static void ServeMagnetometer(LabanDevice *const device, const uint32_t now) {
     device->due.magDue = now + (chip == LABAN_MAG_HMC5883L_NO_RDY ? period : period - MAG_EARLY_MICROS);
 }
 
-LABAN_NOINLINE static void FifoOverflowed(LabanDevice *const device, const uint32_t now) {
+static void FifoOverflowed(LabanDevice *const device, const uint32_t now) {
     /* What the FIFO held and what came while it was full are lost: estimated from the
      * time since it was last read, on the sample clock. */
     const float elapsed = (float)(now - device->lastDrain) * 1e-6f;
@@ -580,7 +580,7 @@ LABAN_NOINLINE static void FifoOverflowed(LabanDevice *const device, const uint3
 }
 
 /** The STAT line (attitude and raw modes) and the start of the next second's counts. */
-LABAN_NOINLINE static void StatLine(LabanDevice *const device) {
+static void StatLine(LabanDevice *const device) {
     const LabanDeviceCounters *const counters = &device->counters;
     const uint32_t load = device->busy / (MICROS_PER_SECOND / 100u);
     if (device->mode == LABAN_MODE_ATTITUDE || device->mode == LABAN_MODE_RAW) {
@@ -593,21 +593,25 @@ LABAN_NOINLINE static void StatLine(LabanDevice *const device) {
     device->statPending = false;
 }
 
-/** Reads and fuses what the FIFO holds (at most PACKETS_PER_POLL); whether there was work. */
-static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
+/** What a poll's ServeFifo did. */
+typedef enum { FIFO_IDLE = 0, FIFO_WORKED, FIFO_HALFWAY } FifoWork;
+
+/** Reads and fuses what the FIFO holds (at most PACKETS_PER_POLL): whether there was
+ *  work, and whether it ended on the sample halfway between two streamed lines. */
+static FifoWork ServeFifo(LabanDevice *const device, const uint32_t now) {
     uint16_t count = 0;
     bool overflow = false;
     if (LabanSensorsFifoCount(&device->io->i2c, &device->setup, &count, &overflow) != LABAN_SENSORS_OK) {
         BusError(device);
-        return false;
+        return FIFO_IDLE;
     }
     if (overflow) {
         FifoOverflowed(device, now);
-        return true;
+        return FIFO_WORKED;
     }
     uint16_t packets = count / LABAN_SENSORS_PACKET_LENGTH;
     if (packets == 0) {
-        return false;
+        return FIFO_IDLE;
     }
     const bool onTime = packets == 1; /* the loop keeps up: a sample per poll */
     if (packets > PACKETS_PER_POLL) {
@@ -619,7 +623,7 @@ static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
         uint8_t data[2 * LABAN_SENSORS_PACKET_LENGTH];
         if (LabanSensorsReadFifo(&device->io->i2c, &device->setup, data, batch) != LABAN_SENSORS_OK) {
             BusError(device);
-            return true;
+            return FIFO_WORKED;
         }
         for (uint8_t index = 0; index < batch; index++) {
             ProcessSample(device, &data[index * LABAN_SENSORS_PACKET_LENGTH]);
@@ -631,14 +635,13 @@ static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
     }
     /* A STAT line waiting (ServeStat) goes after the sample halfway between two lines,
      * when the loop keeps up: behind, the next line's sample is already waiting. */
-    if (device->statPending && onTime && device->outCount == device->outDivider / 2u) {
-        StatLine(device);
-    }
-    return true;
+    return device->statPending && onTime && device->outCount == device->outDivider / 2u ? FIFO_HALFWAY
+                                                                                         : FIFO_WORKED;
 }
 
 /** Whether a STAT line waits for the sample halfway between two streamed lines
- *  (ServeFifo writes it then); with a line every sample, or none, it goes when due. */
+ *  (ServeFifo says when it has fused it, ServeStat writes the line then); with a line
+ *  every sample, or none, it goes when due. */
 static bool StatWaits(const LabanDevice *const device) {
     return (device->mode == LABAN_MODE_ATTITUDE || device->mode == LABAN_MODE_RAW) && device->outDivider >= 2;
 }
@@ -648,22 +651,26 @@ static bool StatWaits(const LabanDevice *const device) {
  *  as soon as it was due, a line of 60 characters could come just before an ATT line
  *  and leave it no room in the 64-byte transmit buffer (a late line each second at
  *  250 Hz); halfway, what is left of it when the next line is due leaves it room. */
-LABAN_NOINLINE static void ServeStat(LabanDevice *const device, const uint32_t now) {
-    uint32_t due = device->statDue; /* the next one's (the pending one's a second before) */
-    if (!device->statPending) {
-        if (!Reached(now, due)) {
+static void ServeStat(LabanDevice *const device, const uint32_t now, const bool halfway) {
+    if (!halfway) { /* halfway: the one waiting goes now (ServeFifo) */
+        uint32_t due = device->statDue; /* the next one's (the pending one's a second before) */
+        if (!device->statPending) {
+            if (!Reached(now, due)) {
+                return;
+            }
+            device->statPending = true;
+            due += MICROS_PER_SECOND;
+            if (Reached(now, due)) {
+                due = now + MICROS_PER_SECOND; /* after a long stall: no catching up */
+            }
+            device->statDue = due;
+        }
+        if (StatWaits(device) && !Reached(now, due - (MICROS_PER_SECOND - STAT_LATEST_MICROS))) {
             return;
         }
-        device->statPending = true;
-        due += MICROS_PER_SECOND;
-        if (Reached(now, due)) {
-            due = now + MICROS_PER_SECOND; /* after a long stall: no catching up */
-        }
-        device->statDue = due;
     }
-    if (!StatWaits(device) || Reached(now, due - (MICROS_PER_SECOND - STAT_LATEST_MICROS))) {
-        StatLine(device);
-    }
+    StatLine(device); /* its one call, inlined (as this function and FifoOverflowed are:
+                         * LabanDevicePoll's frame stays 29 B, its registers one fewer) */
 }
 
 LABAN_NOINLINE void LabanDevicePoll(LabanDevice *const device) {
@@ -679,9 +686,9 @@ LABAN_NOINLINE void LabanDevicePoll(LabanDevice *const device) {
         return;
     }
     ServeMagnetometer(device, start);
-    const bool worked = ServeFifo(device, start);
-    ServeStat(device, start);
-    if (worked) {
+    const FifoWork work = ServeFifo(device, start);
+    ServeStat(device, start, work == FIFO_HALFWAY);
+    if (work != FIFO_IDLE) {
         Add32(&device->busy, LabanDeviceNow(device) - start);
     }
 }
