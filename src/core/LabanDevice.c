@@ -627,9 +627,9 @@ static FifoWork ServeFifo(LabanDevice *const device, const uint32_t now) {
         }
         for (uint8_t index = 0; index < batch; index++) {
             ProcessSample(device, &data[index * LABAN_SENSORS_PACKET_LENGTH]);
-            LabanDeviceServeSave(device);
-            LabanDeviceCollectInput(device); /* the 64-byte receive buffer fills in 5.6 ms at
-                                                115200 baud: about one sample's work */
+            LabanDeviceCollectInput(device); /* an EEPROM byte, and the input: the 64-byte
+                                                receive buffer fills in 5.6 ms at 115200
+                                                baud, about one sample's work */
         }
         packets -= batch;
     }

@@ -247,6 +247,7 @@ static bool BeginCalibration(LabanDevice *const device) {
 
 void LabanDeviceCollectInput(LabanDevice *const device) {
     const LabanDeviceIo *const io = device->io;
+    LabanDeviceServeSave(device);
     /* A `$LBCAL,` just read, given to the parser again as if received (the reader and
      * the parser share their memory): so CalibrationCharacter has this one caller and
      * is inlined here (36 B less than the replay by a second call). */
@@ -296,5 +297,4 @@ LABAN_NOINLINE void LabanDeviceServeInput(LabanDevice *const device) {
         LabanCommandReaderClear(reader);
         device->lineReady = false;
     }
-    LabanDeviceServeSave(device);
 }

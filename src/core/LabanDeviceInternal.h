@@ -65,10 +65,11 @@ void LabanDeviceBusMessage(LabanDevice *device, LabanLineType type);
 /** Serves the serial input (commands, the calibration upload) and the EEPROM writer. */
 void LabanDeviceServeInput(LabanDevice *device);
 
-/** Takes what the serial port has received into the command reader (a `$LBCAL` line
- *  into its parser) without carrying out a command: between samples, so that the
- *  64-byte receive buffer never overflows while a poll is busy. A complete command line
- *  stops it (lineReady) until LabanDeviceServeInput carries it out. */
+/** Serves the EEPROM writer (LabanDeviceServeSave), then takes what the serial port has
+ *  received into the command reader (a `$LBCAL` line into its parser) without carrying
+ *  out a command: between samples, so that the 64-byte receive buffer never overflows
+ *  while a poll is busy. A complete command line stops it (lineReady) until
+ *  LabanDeviceServeInput carries it out. (The writer's one caller: it is inlined.) */
 void LabanDeviceCollectInput(LabanDevice *device);
 
 /** The EEPROM writer alone: at most one byte, when the EEPROM is ready (between samples
