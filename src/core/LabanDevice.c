@@ -98,18 +98,16 @@ LABAN_NOINLINE float LabanDeviceOutputRate(const LabanDevice *const device) {
     return device->outDivider == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)device->outDivider;
 }
 
-void LabanDeviceSetOutputRate(LabanDevice *const device, const uint16_t rate) {
-    device->settings.outputRate = rate;
-    const float samples = rate == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)rate;
-    device->outDivider = rate == 0 ? 0 : samples < 1.5f ? 1 : samples > 255.0f ? 255 : (uint8_t)(samples + 0.5f);
-}
-
 void LabanDeviceComputeScales(LabanDevice *const device) {
     device->accelScale = LabanMpu6050AccelScale(device->settings.imu.accelRange);
     device->gyroScale = LabanMpu6050GyroScale(device->settings.imu.gyroRange);
     device->magScale = LabanSensorsMagnetometerScale(&device->setup, &device->settings.hmc, &device->settings.qmc);
-    device->dt = 1.0f / LabanDeviceSampleRate(device);
-    LabanDeviceSetOutputRate(device, device->settings.outputRate);
+    const float rate = LabanDeviceSampleRate(device);
+    device->dt = 1.0f / rate;
+    /* lines every outDivider samples for outputRate lines per second (0: none) */
+    const uint16_t out = device->settings.outputRate;
+    const float samples = out == 0 ? 0.0f : rate / (float)out;
+    device->outDivider = out == 0 ? 0 : samples < 1.5f ? 1 : samples > 255.0f ? 255 : (uint8_t)(samples + 0.5f);
 }
 
 void LabanDeviceFindShapes(LabanDevice *const device) {

@@ -108,7 +108,8 @@ static void CommandOut(LabanDevice *const device, const LabanCommand *const comm
     if (!Argument(device, command, 0.0f, LabanDeviceSampleRate(device), &rate)) {
         return;
     }
-    LabanDeviceSetOutputRate(device, (uint16_t)(rate + 0.5f));
+    device->settings.outputRate = (uint16_t)(rate + 0.5f);
+    LabanDeviceComputeScales(device); /* the output divider for it (the rest as it was) */
     device->outCount = 0;
     LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("out,%.1f"), LabanDeviceOutputRate(device));
 }

@@ -41,8 +41,6 @@ float LabanDeviceSampleRate(const LabanDevice *device);
 /** Lines per second the output divider gives, Hz (0: none). */
 float LabanDeviceOutputRate(const LabanDevice *device);
 
-/** Output lines every outDivider samples for `rate` lines per second (0: none). */
-void LabanDeviceSetOutputRate(LabanDevice *device, uint16_t rate);
 
 /** The estimator takes the calibration's declination (state kept). */
 void LabanDeviceUpdateDeclination(LabanDevice *device);
