@@ -151,20 +151,25 @@ LabanSensorsStatus LabanSensorsFindMagnetometer(const LabanI2c *const i2c, Laban
     setup->magAddress = MAG_NOT_FOUND;
     setup->magBypass = false;
     setup->lookAlike = LABAN_LOOKALIKE_NONE;
-    LabanSensorsStatus status = Probe(i2c, setup);
-    if (status != LABAN_SENSORS_MISSING || setup->lookAlike != LABAN_LOOKALIKE_NONE || setup->imuAddress == 0) {
-        return status;
+    /* Probed once, and a second time behind the MPU6050 (one call of Probe: inlined). */
+    for (;;) {
+        LabanSensorsStatus status = Probe(i2c, setup);
+        if (setup->magBypass) {
+            setup->magBypass = status == LABAN_SENSORS_OK;
+            return status;
+        }
+        if (status != LABAN_SENSORS_MISSING || setup->lookAlike != LABAN_LOOKALIKE_NONE || setup->imuAddress == 0) {
+            return status;
+        }
+        /* A GY-86/GY-87: the HMC5883L sits on the MPU6050's auxiliary bus, reachable only
+         * with the MPU6050's I2C master off and its bypass on. */
+        status = Write(i2c, setup, setup->imuAddress, LABAN_MPU6050_REGISTER_INT_PIN_CFG,
+                       LABAN_MPU6050_INT_PIN_CFG_I2C_BYPASS_EN);
+        if (status != LABAN_SENSORS_OK) {
+            return status;
+        }
+        setup->magBypass = true; /* the second look */
     }
-    /* A GY-86/GY-87: the HMC5883L sits on the MPU6050's auxiliary bus, reachable only
-     * with the MPU6050's I2C master off and its bypass on. */
-    status = Write(i2c, setup, setup->imuAddress, LABAN_MPU6050_REGISTER_INT_PIN_CFG,
-                   LABAN_MPU6050_INT_PIN_CFG_I2C_BYPASS_EN);
-    if (status != LABAN_SENSORS_OK) {
-        return status;
-    }
-    status = Probe(i2c, setup);
-    setup->magBypass = status == LABAN_SENSORS_OK;
-    return status;
 }
 
 LabanSensorsStatus LabanSensorsConfigureMagnetometer(const LabanI2c *const i2c, LabanSensorSetup *const setup,
