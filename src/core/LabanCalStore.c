@@ -193,27 +193,19 @@ bool LabanCalStoreStep(LabanCalStore *const store) {
     if (!eeprom->ready(eeprom->context)) {
         return false;
     }
-    if (store->job == JOB_ERASE) {
-        /* position 0: the slot not in use, 1: the one in use */
-        for (; store->position < 2; store->position++) {
-            const uint8_t slot = (store->current == 0) == (store->position == 0) ? 1u : 0u;
-            const uint16_t address = SlotAddress(store, slot);
-            if (Update(eeprom, address, BLANK)) {
-                store->position++;
-                return false;
-            }
-        }
-        store->job = JOB_NONE;
-        store->current = SLOT_NONE;
-        return true;
-    }
+    /* Saving, position 0: the marker cleared; 1..158: the record; 159: the marker set.
+     * Erasing, position 0: the slot not in use, 1: the one in use, each marker blank.
+     * One loop, one Update. */
+    const bool erase = store->job == JOB_ERASE;
     const uint16_t slot = SlotAddress(store, store->target);
-    /* position 0: the marker cleared; 1..158: the record; 159: the marker set. */
-    while (store->position <= LABAN_CALSTORE_SLOT_SIZE) {
+    while (store->position <= (erase ? 1u : LABAN_CALSTORE_SLOT_SIZE)) {
         const uint8_t position = store->position++;
         uint8_t value = LABAN_CALSTORE_MARKER;
         uint16_t address = slot;
-        if (position == 0) {
+        if (erase) {
+            address = SlotAddress(store, (store->current == 0) == (position == 0) ? 1u : 0u);
+            value = BLANK;
+        } else if (position == 0) {
             if (eeprom->read(eeprom->context, slot) != LABAN_CALSTORE_MARKER) {
                 continue; /* not a record already */
             }
@@ -230,7 +222,7 @@ bool LabanCalStoreStep(LabanCalStore *const store) {
         }
     }
     store->job = JOB_NONE;
-    store->current = store->target;
+    store->current = erase ? SLOT_NONE : store->target;
     return true;
 }
 
