@@ -168,8 +168,8 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
         LabanLinePutFlash(line, LABAN_TEXT(LABAN_PHRASE_NONE)); /* not found (yet: the boot is tried again) */
     }
     LabanLinePutFlash(line, LABAN_TEXT(",mag="));
-    LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT(LABAN_PHRASE_NONE "\0" LABAN_PHRASE_HMC5883L "\0" LABAN_PHRASE_HMC5883L
-                                                         "-nordy\0QMC5883L"),
+    LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT(LABAN_PHRASE_NONE "\0" LABAN_PHRASE_HMC5883L
+                                                         "\0" LABAN_PHRASE_HMC5883L "-nordy\0QMC5883L"),
                                               (uint8_t)chip));
     if (chip != LABAN_MAG_NONE) {
         LabanLinePutFlash(line, LABAN_TEXT("@"));
@@ -224,8 +224,8 @@ void LabanDeviceCalibrationLine(LabanDevice *const device) {
 void LabanDeviceBusMessage(LabanDevice *const device, const LabanLineType type) {
     LABAN_DEVICE_SAY(device, type,
                      device->setup.lastResult == LABAN_I2C_TIMEOUT
-                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA" LABAN_PHRASE_OR "SCL held low; " LABAN_PHRASE_CHECK
-                                      " for shorts" LABAN_PHRASE_AND "pull-ups; power-cycle")
+                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA" LABAN_PHRASE_OR "SCL held low; "
+                                      LABAN_PHRASE_CHECK " for shorts" LABAN_PHRASE_AND "pull-ups; power-cycle")
                          : LABAN_TEXT("bus,I2C transfer failed: " LABAN_PHRASE_CHECK " wires" LABAN_PHRASE_AND
                                       "pull-ups"));
 }
@@ -240,9 +240,9 @@ static void ImuFailed(LabanDevice *const device, const LabanSensorsStatus status
     const LabanSensorSetup *const setup = &device->setup;
     if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
-                         LABAN_TEXT("nompu," LABAN_PHRASE_MPU6050 " " LABAN_PHRASE_NOT "answering" LABAN_PHRASE_AT_0X "68" LABAN_PHRASE_OR "0x69: "
-                                    LABAN_PHRASE_CHECK " SDA=A4 SCL=A5 VCC GND" LABAN_PHRASE_AND "AD0 low"
-                                    LABAN_PHRASE_RETRY));
+                         LABAN_TEXT("nompu," LABAN_PHRASE_MPU6050 " " LABAN_PHRASE_NOT "answering" LABAN_PHRASE_AT_0X
+                                    "68" LABAN_PHRASE_OR "0x69: " LABAN_PHRASE_CHECK " SDA=A4 SCL=A5 VCC GND"
+                                    LABAN_PHRASE_AND "AD0 low" LABAN_PHRASE_RETRY));
     } else if (status == LABAN_SENSORS_UNSUPPORTED) {
         ImuBadId(device, LABAN_LINE_ERR,
                  LABAN_TEXT(LABAN_PHRASE_NOT "an " LABAN_PHRASE_MPU6050 " (fit a GY-521)" LABAN_PHRASE_RETRY));
@@ -291,12 +291,14 @@ static void StartMagnetometer(LabanDevice *const device) {
                                     "s) " LABAN_PHRASE_NOT "supported" LABAN_PHRASE_ROLL_PITCH));
     } else if (setup->lookAlike == LABAN_LOOKALIKE_UNKNOWN_1E) {
         LabanDevicePrintUnsigned(device, LABAN_LINE_WARN,
-                                 LABAN_TEXT("badid,chip" LABAN_PHRASE_AT_0X "1E has ID 0x%X%X%X (" LABAN_PHRASE_NOT "an "
-                                            LABAN_PHRASE_HMC5883L "'s H43)" LABAN_PHRASE_ROLL_PITCH),
+                                 LABAN_TEXT("badid,chip" LABAN_PHRASE_AT_0X "1E has ID 0x%X%X%X ("
+                                            LABAN_PHRASE_NOT "an " LABAN_PHRASE_HMC5883L "'s H43)"
+                                            LABAN_PHRASE_ROLL_PITCH),
                                  (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
     } else if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("nomag,no magnetometer" LABAN_PHRASE_AT_0X "1E" LABAN_PHRASE_OR "0x0D nor behind a GY-87's "
+                         LABAN_TEXT("nomag,no magnetometer" LABAN_PHRASE_AT_0X "1E" LABAN_PHRASE_OR
+                                    "0x0D nor behind a GY-87's "
                                     LABAN_PHRASE_MPU6050 LABAN_PHRASE_ROLL_PITCH "; " LABAN_PHRASE_CHECK " its SDA SCL"
                                     LABAN_PHRASE_AND "VCC"));
     } else {
@@ -351,8 +353,8 @@ static void LoadCalibration(LabanDevice *const device) {
         break;
     default:
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT(LABAN_PHRASE_EEPROM ",stored " LABAN_PHRASE_CALIBRAT "ion damaged" LABAN_PHRASE_OR "old: un"
-                                    LABAN_PHRASE_CALIBRAT "ed; upload it again"));
+                         LABAN_TEXT(LABAN_PHRASE_EEPROM ",stored " LABAN_PHRASE_CALIBRAT "ion damaged" LABAN_PHRASE_OR
+                                    "old: un" LABAN_PHRASE_CALIBRAT "ed; upload it again"));
         break;
     }
 }

@@ -60,7 +60,8 @@ static bool Argument(LabanDevice *const device, const LabanCommand *const comman
         *value >= low && *value <= high) {
         return true;
     }
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("range,%S must be a " LABAN_PHRASE_NUMBER " from %.1f to %.1f"),
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
+                       LABAN_TEXT("range,%S must be a " LABAN_PHRASE_NUMBER " from %.1f to %.1f"),
                        LabanCommandNameText(command->name), (double)low, (double)high);
     return false;
 }
@@ -68,7 +69,8 @@ static bool Argument(LabanDevice *const device, const LabanCommand *const comman
 static void CommandMode(LabanDevice *const device, const LabanCommand *const command) {
     const LabanMode mode = LabanCommandMode(command->argument, command->argumentLength);
     if (mode == LABAN_MODE_COUNT) {
-        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("range,MODE must be att raw plot motioncal" LABAN_PHRASE_OR "quiet"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
+                         LABAN_TEXT("range,MODE must be att raw plot motioncal" LABAN_PHRASE_OR "quiet"));
         return;
     }
     device->mode = mode;
@@ -86,7 +88,8 @@ static void CommandMode(LabanDevice *const device, const LabanCommand *const com
 static void CommandRate(LabanDevice *const device, const LabanCommand *const command) {
     float rate = 0.0f;
     if (!device->imuReady) {
-        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("nompu,no " LABAN_PHRASE_MPU6050 ": rate " LABAN_PHRASE_NOT "set"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
+                         LABAN_TEXT("nompu,no " LABAN_PHRASE_MPU6050 ": rate " LABAN_PHRASE_NOT "set"));
         return;
     }
     if (!Argument(device, command, RATE_MIN, RATE_MAX, &rate)) {
@@ -132,7 +135,8 @@ static void CommandHelp(LabanDevice *const device) {
                                             "OUT Hz (0: " LABAN_PHRASE_NONE ")\0"
                                             "DECL degrees east\0"
                                             "CONF\0"
-                                            "CAL 2 flags 35 " LABAN_PHRASE_NUMBER "s " LABAN_PHRASE_CHECK "sum (ACK each 32)\0"
+                                            "CAL 2 flags 35 " LABAN_PHRASE_NUMBER "s " LABAN_PHRASE_CHECK
+                                            "sum (ACK each 32)\0"
                                             "UNCAL\0";
     for (uint8_t index = 0; index < 7; index++) {
         LabanDevicePrintText(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index), 0);
@@ -178,7 +182,8 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
         break;
     case LABAN_COMMAND_BAD_CHECKSUM:
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
-                         LABAN_TEXT(LABAN_PHRASE_CHECK "sum," LABAN_PHRASE_CHECK "sum does " LABAN_PHRASE_NOT "match: ignored"));
+                         LABAN_TEXT(LABAN_PHRASE_CHECK "sum," LABAN_PHRASE_CHECK "sum does " LABAN_PHRASE_NOT
+                                    "match: ignored"));
         break;
     default:
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,LBHELP lists them"));
@@ -188,8 +193,8 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
 
 /** Names of LabanCalTextError, in its order, for the ERR line. */
 static const char calTextErrors[] LABAN_FLASH =
-    LABAN_PHRASE_NONE "\0start\0version\0flags\0" LABAN_PHRASE_NUMBER "\0" LABAN_PHRASE_NOT "finite\0" LABAN_PHRASE_FIELD " too long\0too few " LABAN_PHRASE_FIELD
-    "s\0too many " LABAN_PHRASE_FIELD "s\0"
+    LABAN_PHRASE_NONE "\0start\0version\0flags\0" LABAN_PHRASE_NUMBER "\0" LABAN_PHRASE_NOT "finite\0"
+    LABAN_PHRASE_FIELD " too long\0too few " LABAN_PHRASE_FIELD "s\0too many " LABAN_PHRASE_FIELD "s\0"
     "bad character\0no " LABAN_PHRASE_CHECK "sum\0" LABAN_PHRASE_CHECK "sum\0out of range\0impossible matrix\0";
 
 /** Back to collecting commands. */
