@@ -52,7 +52,7 @@ static uint8_t ReadByte(const LabanCalStore *const store, const uint16_t address
     return store->eeprom.read(store->eeprom.context, address);
 }
 
-LABAN_NOINLINE static uint16_t ReadWord(const LabanCalStore *const store, const uint16_t address) {
+static uint16_t ReadWord(const LabanCalStore *const store, const uint16_t address) {
     return (uint16_t)(ReadByte(store, address) | (uint16_t)ReadByte(store, (uint16_t)(address + 1u)) << 8);
 }
 
