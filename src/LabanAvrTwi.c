@@ -24,6 +24,12 @@ typedef struct {
     LabanI2cResult result;
 } Transfer;
 
+/** Whether the transfer's time is up. Out of line (30 B less): the wait loops' turns
+ *  test only spin (Late). */
+LABAN_NOINLINE static bool Expired(const Transfer *transfer) {
+    return micros() - transfer->began >= LABAN_TWI_TIMEOUT_MICROS;
+}
+
 /**
  * Whether the transfer has run out of time, asked in a wait loop at its spin-th turn:
  * micros() (about 60 cycles) only every 256th turn, so that the loop sees TWINT or TWSTO
@@ -31,7 +37,7 @@ typedef struct {
  * within 0.1 ms of its 25.
  */
 static bool Late(const Transfer *transfer, const uint8_t spin) {
-    return spin == 0 && micros() - transfer->began >= LABAN_TWI_TIMEOUT_MICROS;
+    return spin == 0 && Expired(transfer);
 }
 
 /** The outcome of an action whose status should have been `wanted`. */
