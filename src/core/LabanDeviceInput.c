@@ -289,7 +289,7 @@ void LabanDeviceCollectInput(LabanDevice *const device) {
     }
 }
 
-LABAN_NOINLINE void LabanDeviceServeInput(LabanDevice *const device) {
+void LabanDeviceServeInput(LabanDevice *const device) {
     for (uint8_t lines = 0; lines < 4; lines++) {
         if (!device->lineReady) {
             LabanDeviceCollectInput(device);
