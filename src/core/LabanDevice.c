@@ -79,6 +79,12 @@ LABAN_NOINLINE static void Wait(const LabanDevice *const device, const uint16_t 
     device->io->delay(device->io->context, milliseconds);
 }
 
+/** *counter += amount. Out of line: on the AVR a 32-bit field at a constant address
+ *  takes 40 bytes to update in place, a call 10. */
+LABAN_NOINLINE static void Add32(uint32_t *const counter, const uint32_t amount) {
+    *counter += amount;
+}
+
 /** Whether `now` has reached `due` (wrap-around safe for spans under 35 minutes). */
 static bool Reached(const uint32_t now, const uint32_t due) {
     return (int32_t)(now - due) >= 0;
@@ -92,18 +98,16 @@ LABAN_NOINLINE float LabanDeviceOutputRate(const LabanDevice *const device) {
     return device->outDivider == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)device->outDivider;
 }
 
-void LabanDeviceSetOutputRate(LabanDevice *const device, const uint16_t rate) {
-    device->settings.outputRate = rate;
-    const float samples = rate == 0 ? 0.0f : LabanDeviceSampleRate(device) / (float)rate;
-    device->outDivider = rate == 0 ? 0 : samples < 1.5f ? 1 : samples > 255.0f ? 255 : (uint8_t)(samples + 0.5f);
-}
-
 void LabanDeviceComputeScales(LabanDevice *const device) {
     device->accelScale = LabanMpu6050AccelScale(device->settings.imu.accelRange);
     device->gyroScale = LabanMpu6050GyroScale(device->settings.imu.gyroRange);
     device->magScale = LabanSensorsMagnetometerScale(&device->setup, &device->settings.hmc, &device->settings.qmc);
-    device->dt = 1.0f / LabanDeviceSampleRate(device);
-    LabanDeviceSetOutputRate(device, device->settings.outputRate);
+    const float rate = LabanDeviceSampleRate(device);
+    device->dt = 1.0f / rate;
+    /* lines every outDivider samples for outputRate lines per second (0: none) */
+    const uint16_t out = device->settings.outputRate;
+    const float samples = out == 0 ? 0.0f : rate / (float)out;
+    device->outDivider = out == 0 ? 0 : samples < 1.5f ? 1 : samples > 255.0f ? 255 : (uint8_t)(samples + 0.5f);
 }
 
 void LabanDeviceFindShapes(LabanDevice *const device) {
@@ -161,11 +165,11 @@ void LabanDeviceCapabilityLine(LabanDevice *const device) {
         LabanLinePutFlash(line, LABAN_TEXT(LABAN_PHRASE_MPU6050 "@"));
         LabanLinePutHex(line, setup->imuAddress);
     } else {
-        LabanLinePutFlash(line, LABAN_TEXT("none")); /* not found (yet: the boot is tried again) */
+        LabanLinePutFlash(line, LABAN_TEXT(LABAN_PHRASE_NONE)); /* not found (yet: the boot is tried again) */
     }
     LabanLinePutFlash(line, LABAN_TEXT(",mag="));
-    LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT("none\0" LABAN_PHRASE_HMC5883L "\0" LABAN_PHRASE_HMC5883L
-                                                         "-nordy\0QMC5883L"),
+    LabanLinePutFlash(line, LabanTextListItem(LABAN_TEXT(LABAN_PHRASE_NONE "\0" LABAN_PHRASE_HMC5883L
+                                                         "\0" LABAN_PHRASE_HMC5883L "-nordy\0QMC5883L"),
                                               (uint8_t)chip));
     if (chip != LABAN_MAG_NONE) {
         LabanLinePutFlash(line, LABAN_TEXT("@"));
@@ -220,8 +224,8 @@ void LabanDeviceCalibrationLine(LabanDevice *const device) {
 void LabanDeviceBusMessage(LabanDevice *const device, const LabanLineType type) {
     LABAN_DEVICE_SAY(device, type,
                      device->setup.lastResult == LABAN_I2C_TIMEOUT
-                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA or SCL held low; " LABAN_PHRASE_CHECK
-                                      " for shorts" LABAN_PHRASE_AND "pull-ups; power-cycle")
+                         ? LABAN_TEXT("bus,I2C bus stuck (timeout): SDA" LABAN_PHRASE_OR "SCL held low; "
+                                      LABAN_PHRASE_CHECK " for shorts" LABAN_PHRASE_AND "pull-ups; power-cycle")
                          : LABAN_TEXT("bus,I2C transfer failed: " LABAN_PHRASE_CHECK " wires" LABAN_PHRASE_AND
                                       "pull-ups"));
 }
@@ -236,12 +240,12 @@ static void ImuFailed(LabanDevice *const device, const LabanSensorsStatus status
     const LabanSensorSetup *const setup = &device->setup;
     if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
-                         LABAN_TEXT("nompu," LABAN_PHRASE_MPU6050 " not answering" LABAN_PHRASE_AT_0X "68 or 0x69: "
-                                    LABAN_PHRASE_CHECK " SDA=A4 SCL=A5 VCC GND" LABAN_PHRASE_AND "AD0 low"
-                                    LABAN_PHRASE_RETRY));
+                         LABAN_TEXT("nompu," LABAN_PHRASE_MPU6050 " " LABAN_PHRASE_NOT "answering" LABAN_PHRASE_AT_0X
+                                    "68" LABAN_PHRASE_OR "0x69: " LABAN_PHRASE_CHECK " SDA=A4 SCL=A5 VCC GND"
+                                    LABAN_PHRASE_AND "AD0 low" LABAN_PHRASE_RETRY));
     } else if (status == LABAN_SENSORS_UNSUPPORTED) {
         ImuBadId(device, LABAN_LINE_ERR,
-                 LABAN_TEXT("not an " LABAN_PHRASE_MPU6050 " (fit a GY-521)" LABAN_PHRASE_RETRY));
+                 LABAN_TEXT(LABAN_PHRASE_NOT "an " LABAN_PHRASE_MPU6050 " (fit a GY-521)" LABAN_PHRASE_RETRY));
     } else if (status == LABAN_SENSORS_VERIFY) {
         LabanDevicePrintUnsigned(device, LABAN_LINE_ERR,
                                  LABAN_TEXT("verify," LABAN_PHRASE_MPU6050 LABAN_PHRASE_REGISTER " 0x%X reads 0x%X "
@@ -284,15 +288,17 @@ static void StartMagnetometer(LabanDevice *const device) {
     if (setup->lookAlike == LABAN_LOOKALIKE_QMC5883P) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
                          LABAN_TEXT("mag,QMC5883P" LABAN_PHRASE_AT_0X "2C (other" LABAN_PHRASE_REGISTER
-                                    "s) not supported" LABAN_PHRASE_ROLL_PITCH));
+                                    "s) " LABAN_PHRASE_NOT "supported" LABAN_PHRASE_ROLL_PITCH));
     } else if (setup->lookAlike == LABAN_LOOKALIKE_UNKNOWN_1E) {
         LabanDevicePrintUnsigned(device, LABAN_LINE_WARN,
-                                 LABAN_TEXT("badid,chip" LABAN_PHRASE_AT_0X "1E has ID 0x%X%X%X (not an "
-                                            LABAN_PHRASE_HMC5883L "'s H43)" LABAN_PHRASE_ROLL_PITCH),
+                                 LABAN_TEXT("badid,chip" LABAN_PHRASE_AT_0X "1E has ID 0x%X%X%X ("
+                                            LABAN_PHRASE_NOT "an " LABAN_PHRASE_HMC5883L "'s H43)"
+                                            LABAN_PHRASE_ROLL_PITCH),
                                  (unsigned)setup->magId[0], (unsigned)setup->magId[1], (unsigned)setup->magId[2]);
     } else if (status == LABAN_SENSORS_MISSING) {
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT("nomag,no magnetometer" LABAN_PHRASE_AT_0X "1E or 0x0D nor behind a GY-87's "
+                         LABAN_TEXT("nomag,no magnetometer" LABAN_PHRASE_AT_0X "1E" LABAN_PHRASE_OR
+                                    "0x0D nor behind a GY-87's "
                                     LABAN_PHRASE_MPU6050 LABAN_PHRASE_ROLL_PITCH "; " LABAN_PHRASE_CHECK " its SDA SCL"
                                     LABAN_PHRASE_AND "VCC"));
     } else {
@@ -347,8 +353,8 @@ static void LoadCalibration(LabanDevice *const device) {
         break;
     default:
         LABAN_DEVICE_SAY(device, LABAN_LINE_WARN,
-                         LABAN_TEXT(LABAN_PHRASE_EEPROM ",stored " LABAN_PHRASE_CALIBRAT "ion damaged or old: un"
-                                    LABAN_PHRASE_CALIBRAT "ed; upload it again"));
+                         LABAN_TEXT(LABAN_PHRASE_EEPROM ",stored " LABAN_PHRASE_CALIBRAT "ion damaged" LABAN_PHRASE_OR
+                                    "old: un" LABAN_PHRASE_CALIBRAT "ed; upload it again"));
         break;
     }
 }
@@ -384,8 +390,9 @@ void LabanDeviceBegin(LabanDevice *const device, const LabanDeviceIo *const io,
 /* --- sampling --------------------------------------------------------------------- */
 
 /** The last magnetometer reading in the body frame, µT, uncalibrated, into field[3]
- *  (by pointer: a LabanVector3 returned costs its copy on the AVR). */
-static void FieldInBody(const LabanDevice *const device, float *const field) {
+ *  (by pointer: a LabanVector3 returned costs its copy on the AVR). Out of line: the
+ *  MotionCal line and the calibration share it (10 B less). */
+LABAN_NOINLINE static void FieldInBody(const LabanDevice *const device, float *const field) {
     LabanAxisMapScaleCounts(&device->settings.magAxes, device->magCounts, device->magScale, field);
 }
 
@@ -527,7 +534,7 @@ LABAN_NOINLINE static void ProcessSample(LabanDevice *const device, const uint8_
     LabanVector3 readings[3];
     const bool withField = CalibratedReadings(device, packet, readings);
     LabanFilterUpdate(&device->filter, &readings[0], &readings[1], &readings[2], device->dt);
-    device->sample++;
+    Add32(&device->sample, 1);
     SampleOutput(device, packet, withField);
 }
 
@@ -554,14 +561,14 @@ static void ServeMagnetometer(LabanDevice *const device, const uint32_t now) {
     device->due.magDue = now + (chip == LABAN_MAG_HMC5883L_NO_RDY ? period : period - MAG_EARLY_MICROS);
 }
 
-LABAN_NOINLINE static void FifoOverflowed(LabanDevice *const device, const uint32_t now) {
+static void FifoOverflowed(LabanDevice *const device, const uint32_t now) {
     /* What the FIFO held and what came while it was full are lost: estimated from the
      * time since it was last read, on the sample clock. */
     const float elapsed = (float)(now - device->lastDrain) * 1e-6f;
     const uint32_t lost = (uint32_t)(elapsed / device->dt + 0.5f);
     device->counters.fifoOverflows++;
-    device->counters.lost += lost;
-    device->sample += lost;
+    Add32(&device->counters.lost, lost);
+    Add32(&device->sample, lost);
     if (LabanSensorsResetFifo(&device->io->i2c, &device->setup) != LABAN_SENSORS_OK) {
         BusError(device);
     }
@@ -573,7 +580,7 @@ LABAN_NOINLINE static void FifoOverflowed(LabanDevice *const device, const uint3
 }
 
 /** The STAT line (attitude and raw modes) and the start of the next second's counts. */
-LABAN_NOINLINE static void StatLine(LabanDevice *const device) {
+static void StatLine(LabanDevice *const device) {
     const LabanDeviceCounters *const counters = &device->counters;
     const uint32_t load = device->busy / (MICROS_PER_SECOND / 100u);
     if (device->mode == LABAN_MODE_ATTITUDE || device->mode == LABAN_MODE_RAW) {
@@ -586,21 +593,25 @@ LABAN_NOINLINE static void StatLine(LabanDevice *const device) {
     device->statPending = false;
 }
 
-/** Reads and fuses what the FIFO holds (at most PACKETS_PER_POLL); whether there was work. */
-static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
+/** What a poll's ServeFifo did. */
+typedef enum { FIFO_IDLE = 0, FIFO_WORKED, FIFO_HALFWAY } FifoWork;
+
+/** Reads and fuses what the FIFO holds (at most PACKETS_PER_POLL): whether there was
+ *  work, and whether it ended on the sample halfway between two streamed lines. */
+static FifoWork ServeFifo(LabanDevice *const device, const uint32_t now) {
     uint16_t count = 0;
     bool overflow = false;
     if (LabanSensorsFifoCount(&device->io->i2c, &device->setup, &count, &overflow) != LABAN_SENSORS_OK) {
         BusError(device);
-        return false;
+        return FIFO_IDLE;
     }
     if (overflow) {
         FifoOverflowed(device, now);
-        return true;
+        return FIFO_WORKED;
     }
     uint16_t packets = count / LABAN_SENSORS_PACKET_LENGTH;
     if (packets == 0) {
-        return false;
+        return FIFO_IDLE;
     }
     const bool onTime = packets == 1; /* the loop keeps up: a sample per poll */
     if (packets > PACKETS_PER_POLL) {
@@ -612,26 +623,25 @@ static bool ServeFifo(LabanDevice *const device, const uint32_t now) {
         uint8_t data[2 * LABAN_SENSORS_PACKET_LENGTH];
         if (LabanSensorsReadFifo(&device->io->i2c, &device->setup, data, batch) != LABAN_SENSORS_OK) {
             BusError(device);
-            return true;
+            return FIFO_WORKED;
         }
         for (uint8_t index = 0; index < batch; index++) {
             ProcessSample(device, &data[index * LABAN_SENSORS_PACKET_LENGTH]);
-            LabanDeviceServeSave(device);
-            LabanDeviceCollectInput(device); /* the 64-byte receive buffer fills in 5.6 ms at
-                                                115200 baud: about one sample's work */
+            LabanDeviceCollectInput(device); /* an EEPROM byte, and the input: the 64-byte
+                                                receive buffer fills in 5.6 ms at 115200
+                                                baud, about one sample's work */
         }
         packets -= batch;
     }
     /* A STAT line waiting (ServeStat) goes after the sample halfway between two lines,
      * when the loop keeps up: behind, the next line's sample is already waiting. */
-    if (device->statPending && onTime && device->outCount == device->outDivider / 2u) {
-        StatLine(device);
-    }
-    return true;
+    return device->statPending && onTime && device->outCount == device->outDivider / 2u ? FIFO_HALFWAY
+                                                                                         : FIFO_WORKED;
 }
 
 /** Whether a STAT line waits for the sample halfway between two streamed lines
- *  (ServeFifo writes it then); with a line every sample, or none, it goes when due. */
+ *  (ServeFifo says when it has fused it, ServeStat writes the line then); with a line
+ *  every sample, or none, it goes when due. */
 static bool StatWaits(const LabanDevice *const device) {
     return (device->mode == LABAN_MODE_ATTITUDE || device->mode == LABAN_MODE_RAW) && device->outDivider >= 2;
 }
@@ -641,22 +651,26 @@ static bool StatWaits(const LabanDevice *const device) {
  *  as soon as it was due, a line of 60 characters could come just before an ATT line
  *  and leave it no room in the 64-byte transmit buffer (a late line each second at
  *  250 Hz); halfway, what is left of it when the next line is due leaves it room. */
-LABAN_NOINLINE static void ServeStat(LabanDevice *const device, const uint32_t now) {
-    uint32_t due = device->statDue; /* the next one's (the pending one's a second before) */
-    if (!device->statPending) {
-        if (!Reached(now, due)) {
+static void ServeStat(LabanDevice *const device, const uint32_t now, const bool halfway) {
+    if (!halfway) { /* halfway: the one waiting goes now (ServeFifo) */
+        uint32_t due = device->statDue; /* the next one's (the pending one's a second before) */
+        if (!device->statPending) {
+            if (!Reached(now, due)) {
+                return;
+            }
+            device->statPending = true;
+            due += MICROS_PER_SECOND;
+            if (Reached(now, due)) {
+                due = now + MICROS_PER_SECOND; /* after a long stall: no catching up */
+            }
+            device->statDue = due;
+        }
+        if (StatWaits(device) && !Reached(now, due - (MICROS_PER_SECOND - STAT_LATEST_MICROS))) {
             return;
         }
-        device->statPending = true;
-        due += MICROS_PER_SECOND;
-        if (Reached(now, due)) {
-            due = now + MICROS_PER_SECOND; /* after a long stall: no catching up */
-        }
-        device->statDue = due;
     }
-    if (!StatWaits(device) || Reached(now, due - (MICROS_PER_SECOND - STAT_LATEST_MICROS))) {
-        StatLine(device);
-    }
+    StatLine(device); /* its one call, inlined (as this function and FifoOverflowed are:
+                         * LabanDevicePoll's frame stays 29 B, its registers one fewer) */
 }
 
 LABAN_NOINLINE void LabanDevicePoll(LabanDevice *const device) {
@@ -672,9 +686,9 @@ LABAN_NOINLINE void LabanDevicePoll(LabanDevice *const device) {
         return;
     }
     ServeMagnetometer(device, start);
-    const bool worked = ServeFifo(device, start);
-    ServeStat(device, start);
-    if (worked) {
-        device->busy += LabanDeviceNow(device) - start;
+    const FifoWork work = ServeFifo(device, start);
+    ServeStat(device, start, work == FIFO_HALFWAY);
+    if (work != FIFO_IDLE) {
+        Add32(&device->busy, LabanDeviceNow(device) - start);
     }
 }

@@ -4,6 +4,7 @@
  *        EEPROM writes they start (docs/protocol.md).
  */
 #include <stddef.h>
+#include <string.h>
 
 #include "LabanDeviceInternal.h"
 #include "LabanText.h"
@@ -59,7 +60,8 @@ static bool Argument(LabanDevice *const device, const LabanCommand *const comman
         *value >= low && *value <= high) {
         return true;
     }
-    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR, LABAN_TEXT("range,%S must be a number from %.1f to %.1f"),
+    LABAN_DEVICE_PRINT(device, LABAN_LINE_ERR,
+                       LABAN_TEXT("range,%S must be a " LABAN_PHRASE_NUMBER " from %.1f to %.1f"),
                        LabanCommandNameText(command->name), (double)low, (double)high);
     return false;
 }
@@ -67,7 +69,8 @@ static bool Argument(LabanDevice *const device, const LabanCommand *const comman
 static void CommandMode(LabanDevice *const device, const LabanCommand *const command) {
     const LabanMode mode = LabanCommandMode(command->argument, command->argumentLength);
     if (mode == LABAN_MODE_COUNT) {
-        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("range,MODE must be att raw plot motioncal or quiet"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
+                         LABAN_TEXT("range,MODE must be att raw plot motioncal" LABAN_PHRASE_OR "quiet"));
         return;
     }
     device->mode = mode;
@@ -85,7 +88,8 @@ static void CommandMode(LabanDevice *const device, const LabanCommand *const com
 static void CommandRate(LabanDevice *const device, const LabanCommand *const command) {
     float rate = 0.0f;
     if (!device->imuReady) {
-        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("nompu,no " LABAN_PHRASE_MPU6050 ": rate not set"));
+        LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
+                         LABAN_TEXT("nompu,no " LABAN_PHRASE_MPU6050 ": rate " LABAN_PHRASE_NOT "set"));
         return;
     }
     if (!Argument(device, command, RATE_MIN, RATE_MAX, &rate)) {
@@ -107,7 +111,8 @@ static void CommandOut(LabanDevice *const device, const LabanCommand *const comm
     if (!Argument(device, command, 0.0f, LabanDeviceSampleRate(device), &rate)) {
         return;
     }
-    LabanDeviceSetOutputRate(device, (uint16_t)(rate + 0.5f));
+    device->settings.outputRate = (uint16_t)(rate + 0.5f);
+    LabanDeviceComputeScales(device); /* the output divider for it (the rest as it was) */
     device->outCount = 0;
     LabanDevicePrintFloat(device, LABAN_LINE_OK, LABAN_TEXT("out,%.1f"), LabanDeviceOutputRate(device));
 }
@@ -127,10 +132,11 @@ static void CommandHelp(LabanDevice *const device) {
     /* Without the `$LB`: a field holds no `$` (docs/protocol.md). */
     static const char lines[] LABAN_FLASH = "MODE att|raw|plot|motioncal|quiet\0"
                                             "RATE Hz (4 to 500)\0"
-                                            "OUT Hz (0: none)\0"
+                                            "OUT Hz (0: " LABAN_PHRASE_NONE ")\0"
                                             "DECL degrees east\0"
                                             "CONF\0"
-                                            "CAL 2 flags 35 numbers " LABAN_PHRASE_CHECK "sum (ACK each 32)\0"
+                                            "CAL 2 flags 35 " LABAN_PHRASE_NUMBER "s " LABAN_PHRASE_CHECK
+                                            "sum (ACK each 32)\0"
                                             "UNCAL\0";
     for (uint8_t index = 0; index < 7; index++) {
         LabanDevicePrintText(device, LABAN_LINE_INFO, LABAN_TEXT("help,%S"), LabanTextListItem(lines, index), 0);
@@ -176,7 +182,8 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
         break;
     case LABAN_COMMAND_BAD_CHECKSUM:
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR,
-                         LABAN_TEXT(LABAN_PHRASE_CHECK "sum," LABAN_PHRASE_CHECK "sum does not match: ignored"));
+                         LABAN_TEXT(LABAN_PHRASE_CHECK "sum," LABAN_PHRASE_CHECK "sum does " LABAN_PHRASE_NOT
+                                    "match: ignored"));
         break;
     default:
         LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("unknown,LBHELP lists them"));
@@ -186,8 +193,8 @@ static void Execute(LabanDevice *const device, const LabanCommand *const command
 
 /** Names of LabanCalTextError, in its order, for the ERR line. */
 static const char calTextErrors[] LABAN_FLASH =
-    "none\0start\0version\0flags\0number\0not finite\0" LABAN_PHRASE_FIELD " too long\0too few " LABAN_PHRASE_FIELD
-    "s\0too many " LABAN_PHRASE_FIELD "s\0"
+    LABAN_PHRASE_NONE "\0start\0version\0flags\0" LABAN_PHRASE_NUMBER "\0" LABAN_PHRASE_NOT "finite\0"
+    LABAN_PHRASE_FIELD " too long\0too few " LABAN_PHRASE_FIELD "s\0too many " LABAN_PHRASE_FIELD "s\0"
     "bad character\0no " LABAN_PHRASE_CHECK "sum\0" LABAN_PHRASE_CHECK "sum\0out of range\0impossible matrix\0";
 
 /** Back to collecting commands. */
@@ -231,36 +238,39 @@ static void CalibrationCharacter(LabanDevice *const device, const char character
     }
 }
 
-/** A `$LBCAL,` line began: the rest goes to the parser as it arrives. */
-static void BeginCalibration(LabanDevice *const device) {
+/** A `$LBCAL,` line began: the rest goes to the parser as it arrives. Whether the
+ *  parser takes it from its start (the prefix given again): not while a save runs. */
+static bool BeginCalibration(LabanDevice *const device) {
     device->inCalibration = true;
     device->acked = 0;
+    device->calibrationFailed = device->saving; /* then the rest of the line is swallowed */
     if (device->saving) {
         Busy(device);
-        device->calibrationFailed = true; /* the rest of the line is swallowed */
-        return;
+        return false;
     }
-    device->calibrationFailed = false;
-    /* The reader and the parser share their memory: the prefix is copied out first. */
-    char prefix[LABAN_COMMAND_LENGTH];
-    const uint8_t length = device->input.command.length;
-    for (uint8_t index = 0; index < length; index++) {
-        prefix[index] = device->input.command.text[index];
-    }
-    LabanCalTextBegin(&device->input.calibrationText);
-    for (uint8_t index = 0; index < length; index++) {
-        CalibrationCharacter(device, prefix[index]);
-    }
+    return true;
 }
 
 void LabanDeviceCollectInput(LabanDevice *const device) {
     const LabanDeviceIo *const io = device->io;
-    for (uint8_t budget = CHARACTERS_PER_POLL; budget > 0 && !device->lineReady; budget--) {
-        const int16_t received = io->read(io->context);
-        if (received < 0) {
-            break;
+    LabanDeviceServeSave(device);
+    /* A `$LBCAL,` just read, given to the parser again as if received (the reader and
+     * the parser share their memory): so CalibrationCharacter has this one caller and
+     * is inlined here (36 B less than the replay by a second call). */
+    char prefix[LABAN_COMMAND_CALIBRATION_PREFIX];
+    uint8_t replayed = sizeof prefix; /* none waiting */
+    for (uint8_t budget = CHARACTERS_PER_POLL; (budget > 0 || replayed < sizeof prefix) && !device->lineReady;) {
+        char character;
+        if (replayed < sizeof prefix) {
+            character = prefix[replayed++];
+        } else {
+            const int16_t received = io->read(io->context);
+            if (received < 0) {
+                break;
+            }
+            character = (char)received;
+            budget--;
         }
-        const char character = (char)received;
         if (device->inCalibration) {
             CalibrationCharacter(device, character);
             continue;
@@ -271,13 +281,15 @@ void LabanDeviceCollectInput(LabanDevice *const device) {
         } else if (input == LABAN_COMMAND_TOO_LONG) {
             LABAN_DEVICE_SAY(device, LABAN_LINE_ERR, LABAN_TEXT("toolong,over 63 characters: ignored"));
             LabanCommandReaderClear(&device->input.command);
-        } else if (input == LABAN_COMMAND_CALIBRATION) {
-            BeginCalibration(device);
+        } else if (input == LABAN_COMMAND_CALIBRATION && BeginCalibration(device)) {
+            memcpy(prefix, device->input.command.text, sizeof prefix);
+            LabanCalTextBegin(&device->input.calibrationText);
+            replayed = 0;
         }
     }
 }
 
-LABAN_NOINLINE void LabanDeviceServeInput(LabanDevice *const device) {
+void LabanDeviceServeInput(LabanDevice *const device) {
     for (uint8_t lines = 0; lines < 4; lines++) {
         if (!device->lineReady) {
             LabanDeviceCollectInput(device);
@@ -291,5 +303,4 @@ LABAN_NOINLINE void LabanDeviceServeInput(LabanDevice *const device) {
         LabanCommandReaderClear(reader);
         device->lineReady = false;
     }
-    LabanDeviceServeSave(device);
 }
