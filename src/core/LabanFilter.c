@@ -308,6 +308,9 @@ static void FinishBlock(LabanFilter *const filter) {
 
     LABAN_STAGE(LABAN_STAGE_BIAS);
     if (half->still) {
+        /* The block's mean gyroscope (noise σ²/n) with the Kalman gain P/(P + σ²/n) while
+         * that exceeds the low-pass's: a rest's first block gives an uncertain bias at once
+         * (a fresh board's offset), a long rest settles to restBiasTimeConstant. */
         const float noise = REST_GYRO_NOISE * REST_GYRO_NOISE / filter->block.samples.count;
         const float steady = LabanLevelSteadyGain(dt, c->restBiasRate);
         const float optimal = filter->biasVariance / (filter->biasVariance + noise);
