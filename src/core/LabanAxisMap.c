@@ -78,14 +78,9 @@ void LabanAxisMapToSensorMany(const LabanAxisMap *const map, const float *const 
 void LabanAxisMapScaleCounts(const LabanAxisMap *const map, const int16_t *const counts, const float scale,
                              float *const body) {
     for (uint8_t i = 0; i < 3; i++) {
-        int32_t count = counts[i];
-        if (map != NULL) {
-            const int8_t a = map->axis[i];
-            count = counts[(a < 0 ? -a : a) - 1];
-            if (a < 0) {
-                count = -count; /* in 32 bits: -(-32768) too */
-            }
-        }
-        body[i] = (float)count * scale;
+        body[i] = (float)counts[i] * scale;
+    }
+    if (map != NULL) {
+        ToBodyRow(map, body, body); /* a negated product is the product of the negated count */
     }
 }

@@ -49,9 +49,8 @@ void LabanAxisMapToSensorMany(const LabanAxisMap *map, const float *body, size_t
 
 /**
  * A chip's three counts times `scale` (the sensor's unit per count), in the body frame:
- * body[i] = sign(axis[i]) · counts[|axis[i]| - 1] · scale, the same floats as
- * LabanAxisMapToBody of the scaled counts (the count is negated, not the product: the
- * same float). `map` NULL: the counts in their own order (no map). The firmware's path
+ * body[i] = sign(axis[i]) · counts[|axis[i]| - 1] · scale: LabanAxisMapToBody of the
+ * scaled counts. `map` NULL: the counts in their own order (no map). The firmware's path
  * from a reading's counts to its physical value.
  */
 void LabanAxisMapScaleCounts(const LabanAxisMap *map, const int16_t *counts, float scale, float *body);

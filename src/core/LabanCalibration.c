@@ -69,15 +69,6 @@ uint8_t LabanCalibrationShape(const LabanSensorCalibration *const calibration) {
     return shape;
 }
 
-void LabanCalibrationApplyCounts(const LabanSensorCalibration *const calibration, const uint8_t shape,
-                                 const int16_t *const counts, const float scale, float *const out) {
-    float reading[3];
-    for (uint8_t axis = 0; axis < 3; axis++) {
-        reading[axis] = (float)counts[axis] * scale;
-    }
-    LabanCalibrationApplyShape(calibration, shape, reading, out);
-}
-
 void LabanCalibrationSetDefaults(LabanCalibrationSet *const set) {
     /* zeros, then the three diagonals; no use of LabanSensorCalibrationIdentity, which
      * the AVR would have to copy into RAM for this. In the set's floats (in the order of

@@ -103,24 +103,16 @@ void LabanCalibrationApplyMany(const LabanSensorCalibration *calibration, const 
 #define LABAN_CALIBRATION_SHAPE_IDENTITY 2u /**< I: the offset alone (a gyroscope's bias) */
 
 /** The shape of a calibration's matrix (LABAN_CALIBRATION_SHAPE_*), for
- *  LabanCalibrationApplyCounts: found once when the calibration changes. */
+ *  LabanCalibrationApplyShape: found once when the calibration changes. */
 uint8_t LabanCalibrationShape(const LabanSensorCalibration *calibration);
 
-/**
- * One reading of a chip's counts, in the calibration's frame: out[3] = matrix ·
- * (counts[3] · scale - offset), `scale` in the sensor's unit per count (rad/s, m/s²,
- * µT), `shape` LabanCalibrationShape(calibration). The same numbers as
- * LabanCalibrationApply of the scaled counts (but for the sign of a zero), without the
- * products a diagonal or identity matrix makes by 0 or 1: on the AVR a product costs
- * about 130 cycles, and a gyroscope calibrated for its bias alone needs none of the 9.
- */
-void LabanCalibrationApplyCounts(const LabanSensorCalibration *calibration, uint8_t shape, const int16_t *counts,
-                                 float scale, float *out);
-
-/** One reading in the calibration's frame, out[3] = matrix · (in[3] - offset), for a
- *  matrix of the given shape (LabanCalibrationShape; LABAN_CALIBRATION_SHAPE_FULL for any
- *  matrix): LabanCalibrationApplyCounts after its counts are scaled. `out` may be `in`.
- *  What the firmware does with each sample's three readings. */
+/** One reading in the calibration's frame, out[3] = matrix · (in[3] - offset) (in the
+ *  sensor's unit: rad/s, m/s², µT), for a matrix of the given shape
+ *  (LabanCalibrationShape; LABAN_CALIBRATION_SHAPE_FULL for any matrix): the same numbers
+ *  as LabanCalibrationApply (but for the sign of a zero), without the products a diagonal
+ *  or identity matrix makes by 0 or 1 (on the AVR a product costs about 130 cycles, and a
+ *  gyroscope calibrated for its bias alone needs none of the 9). `out` may be `in`. What
+ *  the firmware does with each sample's three readings, after LabanAxisMapScaleCounts. */
 void LabanCalibrationApplyShape(const LabanSensorCalibration *calibration, uint8_t shape, const float *in,
                                 float *out);
 

@@ -445,13 +445,7 @@ LabanQuaternion LabanFilterGetQuaternion(const LabanFilter *const filter) {
      * unit length (the strapdown's norm grows by up to 1e-5 within a block; the two unit
      * turns' product is a rounding away from it). */
     LabanLevelTurnProduct(turn, filter->coefficients.declinationTurn, filter->heading, 2);
-    /* inclination ⊗ strapdown: w = a_w b_w - a_v · b_v, v = a_v × b_v + a_w b_v + b_w a_v */
-    const float *const a = filter->inclination;
-    const float *const b = filter->strapdown;
-    LabanVectorCross(&product[1], &a[1], &b[1]);
-    product[0] = a[0] * b[0] - LabanVectorDot(&a[1], &b[1], 3);
-    LabanVectorAxpy(&product[1], a[0], &b[1], 3);
-    LabanVectorAxpy(&product[1], b[0], &a[1], 3);
+    LabanVectorMultiply(product, filter->inclination, filter->strapdown);
     LabanLevelTurnProduct(q, turn, product, 4);
     LabanVectorUnitStep(q, 4);
     return unit;

@@ -5,16 +5,14 @@
 #include "LabanQuaternion.h"
 
 #include "LabanAngle.h"
+#include "LabanVector.h"
 
 /* Out of line, not inline: the estimators call these from many places, and on the
  * ATmega328P every float operation is a call with its register moves (the host's
  * build inlines them across files, IPO). */
 LabanQuaternion LabanQuaternionMultiply(const LabanQuaternion a, const LabanQuaternion b) {
-    LabanQuaternion q;
-    q.w = a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z;
-    q.x = a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y;
-    q.y = a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x;
-    q.z = a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w;
+    LabanQuaternion q; /* four floats in a row (w, x, y, z): the product's one formula */
+    LabanVectorMultiply(&q.w, &a.w, &b.w);
     return q;
 }
 

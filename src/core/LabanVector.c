@@ -90,6 +90,14 @@ bool LabanVectorIsFinite(const float *const x, const uint8_t n) {
     return true;
 }
 
+void LabanVectorMultiply(float *const out, const float *const a, const float *const b) {
+    /* out_w = a_w b_w - a_v · b_v;  out_v = a_v × b_v + a_w b_v + b_w a_v. */
+    LabanVectorCross(&out[1], &a[1], &b[1]);
+    out[0] = a[0] * b[0] - LabanVectorDot(&a[1], &b[1], 3);
+    LabanVectorAxpy(&out[1], a[0], &b[1], 3);
+    LabanVectorAxpy(&out[1], b[0], &a[1], 3);
+}
+
 void LabanVectorRotate(float *const out, const float *const q, const float *const v, const bool inverse) {
     float u[3]; /* the vector part, negated for the inverse */
     float t[3]; /* 2 (u × v) */

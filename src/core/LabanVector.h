@@ -73,6 +73,9 @@ void LabanVectorCross(float *out, const float *a, const float *b);
 /** True when all n values are finite. */
 bool LabanVectorIsFinite(const float *x, uint8_t n);
 
+/** out = a ⊗ b, quaternions (w, x, y, z) (out may not alias a or b): 16 products, 12 sums. */
+void LabanVectorMultiply(float *out, const float *a, const float *b);
+
 /**
  * out = v rotated by the unit quaternion q (inverse = false), or by its inverse
  * (inverse = true): v + 2w (u × v) + 2 u × (u × v), u = ±(x, y, z); 18 products,

@@ -98,8 +98,8 @@ static void TestCalibration(void) {
     CHECK(isnan(rows[3]) && isnan(rows[5]));
 }
 
-/* LabanCalibrationApplyCounts: the shape found, and the numbers of the full product
- * (LabanCalibrationApply of the scaled counts: the same floats) for every shape, over
+/* LabanCalibrationApplyShape of scaled counts: the shape found, and the numbers of the full
+ * product (LabanCalibrationApply of the scaled counts: the same floats) for every shape, over
  * random counts and calibrations (a fixed seed). */
 static void TestCalibrationCounts(void) {
     unsigned state = 12345u;
@@ -130,19 +130,16 @@ static void TestCalibrationCounts(void) {
             counts[i] = (int16_t)((int)(state >> 8) % 65536 - 32768);
         }
         const float scale = 0.000266316f;
-        float out[3];
-        LabanCalibrationApplyCounts(&calibration, found, counts, scale, out);
         const LabanVector3 full = LabanCalibrationApply(
             &calibration, LabanVector3Make((float)counts[0] * scale, (float)counts[1] * scale, (float)counts[2] * scale));
-        CHECK(out[0] == full.x && out[1] == full.y && out[2] == full.z);
-        /* the full product taken for any shape gives the same */
-        LabanCalibrationApplyCounts(&calibration, LABAN_CALIBRATION_SHAPE_FULL, counts, scale, out);
-        CHECK(out[0] == full.x && out[1] == full.y && out[2] == full.z);
-        /* LabanCalibrationApplyShape of the scaled counts, in place, as the firmware calls it */
-        for (int i = 0; i < 3; i++) {
-            out[i] = (float)counts[i] * scale;
-        }
+        /* the counts scaled, then LabanCalibrationApplyShape in place, as the firmware calls
+         * them: the full product's floats, for the shape found and for the full shape */
+        float out[3];
+        LabanAxisMapScaleCounts(NULL, counts, scale, out);
         LabanCalibrationApplyShape(&calibration, found, out, out);
+        CHECK(out[0] == full.x && out[1] == full.y && out[2] == full.z);
+        LabanAxisMapScaleCounts(NULL, counts, scale, out);
+        LabanCalibrationApplyShape(&calibration, LABAN_CALIBRATION_SHAPE_FULL, out, out);
         CHECK(out[0] == full.x && out[1] == full.y && out[2] == full.z);
     }
     /* a single element off the diagonal makes the matrix full; one diagonal element not 1, diagonal */

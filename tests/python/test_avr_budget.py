@@ -19,7 +19,7 @@ import avr_bench  # noqa: E402  (sim/ is not a package)
 
 BUDGET = avr_bench.BUDGET
 #: Bytes the estimator's code may take until it meets BUDGET["flash_estimator"]: what it
-#: measures now (9,649 B: 17,408 B when it landed, 14,264 B with its slow path and its
+#: measures now (9,677 B: 17,408 B when it landed, 14,264 B with its slow path and its
 #: strapdown step in loops over shared vector code, 12,937 B after the second pass of
 #: docs/avr.md and the firmware's size work, 11,121 B after the third pass there; then
 #: +48 B for the fifth-order strapdown step and +36 B for the settings' tables moved from

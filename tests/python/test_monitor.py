@@ -154,8 +154,9 @@ def test_the_command_prints_the_figures_without_a_terminal(tmp_path: Path) -> No
     stat = re.search(r"STAT      fifo=0 lost=0 late=(\d+)", text)
     stream = re.search(r"\d+ samples at (\d+) Hz \(board clock\), dropped lines (\d+), corrupt lines 0", text)
     assert stat and stream, text
-    # The rate is the samples between two STAT lines, and the board sends a STAT line up to
-    # 250 ms after its second (halfway between two streamed lines: docs/protocol.md).
+    # The rate is the sample index's advance over the STAT lines so far (up to ten), and the
+    # board sends a STAT line up to 250 ms after its second (halfway between two streamed
+    # lines: docs/protocol.md): over this short run's few STAT lines, within 10 %.
     assert 45 <= int(stream.group(1)) <= 55, text
     # A line the board skips while its port is busy with the answers to the monitor's own
     # commands is counted in STAT's late (docs/protocol.md): every dropped line is one of those.
